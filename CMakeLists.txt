@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.16)
+project(puppetry VERSION 0.1.0 DESCRIPTION "Performance-driven hybrid full-body character control" LANGUAGES CXX)
+
+# Tests, examples and benchmarks are built only when puppetry is the top-level project
+# (add_subdirectory(puppetry) in an engine builds nothing but the interface targets).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(PUPPETRY_IS_TOP_LEVEL ON)
+else()
+  set(PUPPETRY_IS_TOP_LEVEL OFF)
+endif()
+option(PUPPETRY_BUILD_TESTS "Build the Catch2 test suite" ${PUPPETRY_IS_TOP_LEVEL})
+option(PUPPETRY_BUILD_EXAMPLES "Build the example programs" ${PUPPETRY_IS_TOP_LEVEL})
+option(PUPPETRY_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PUPPETRY_IS_TOP_LEVEL})
+option(PUPPETRY_INSTALL "Generate the install target" ${PUPPETRY_IS_TOP_LEVEL})
+option(PUPPETRY_SANITIZE "Build tests with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+# --- the core: header-only, Eigen only -------------------------------------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_library(puppetry INTERFACE)
+add_library(puppetry::puppetry ALIAS puppetry)
+target_include_directories(puppetry INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(puppetry INTERFACE Eigen3::Eigen)
+target_compile_features(puppetry INTERFACE cxx_std_17)
+
+# --- optional components: headers that need nlohmann-json or FLANN --------------------------
+include(PuppetryComponents)
+puppetry_define_components()
+
+if(PUPPETRY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(PUPPETRY_IS_TOP_LEVEL)
+  set(PUPPETRY_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+  if(NOT DEFINED PUPPETRY_DEFAULT_DATA)
+    get_filename_component(PUPPETRY_DEFAULT_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+  endif()
+endif()
+
+# Every directory below the calling directory with a CMakeLists.txt is a component.
+macro(puppetry_add_component_dirs)
+  file(GLOB _puppetry_children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT _puppetry_children)
+  foreach(_child ${_puppetry_children})
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_child}/CMakeLists.txt)
+      add_subdirectory(${_child})
+    endif()
+  endforeach()
+endmacro()
+
+if(PUPPETRY_BUILD_EXAMPLES OR PUPPETRY_BUILD_TESTS OR PUPPETRY_BUILD_BENCHMARKS)
+  add_subdirectory(examples)
+endif()
+if(PUPPETRY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PUPPETRY_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(benchmarks)
+  else()
+    message(STATUS "puppetry: Google Benchmark not found (Debian libbenchmark-dev); benchmarks skipped")
+  endif()
+endif()
+
+# --- install: headers, targets, package config ----------------------------------------------
+if(PUPPETRY_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(DIRECTORY include/puppetry DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS ${PUPPETRY_INSTALL_TARGETS} EXPORT puppetryTargets)
+  install(EXPORT puppetryTargets NAMESPACE puppetry:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/puppetry)
+  configure_package_config_file(cmake/puppetryConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/puppetryConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/puppetry)
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/puppetryConfigVersion.cmake
+    COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/puppetryConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/puppetryConfigVersion.cmake
+                cmake/PuppetryComponents.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/puppetry)
+endif()

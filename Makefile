@@ -1,0 +1,33 @@
+# Thin wrapper over CMake. `make demo` and `make test` are the README's two commands: each
+# installs missing Debian packages, configures a Release build, builds in parallel and runs.
+BUILD ?= build
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure build demo test bench fuzz soak clean
+
+all: build
+
+configure:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo:
+	scripts/install-deps.sh demo
+	$(MAKE) build
+	scripts/run-demo.sh $(BUILD)
+
+test:
+	scripts/install-deps.sh test
+	$(MAKE) build
+	scripts/run-tests.sh $(BUILD)
+
+bench:
+	scripts/install-deps.sh bench
+	$(MAKE) build
+	scripts/run-bench.sh $(BUILD)
+
+clean:
+	rm -rf $(BUILD)

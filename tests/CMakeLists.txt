@@ -1,0 +1,27 @@
+# The Catch2 (v2) suite: one executable per component directory (tests/<component>/), each
+# registered with ctest test case by test case. Tests that need ../shared/data read the folder
+# from the PUPPETRY_DATA environment variable (default: ../shared/data beside the checkout) and
+# are skipped with a message when it is absent.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(puppetry_catch_main OBJECT support/catch_main.cpp)
+target_link_libraries(puppetry_catch_main PUBLIC Catch2::Catch2)
+
+# puppetry_add_test(NAME name SOURCES a.cpp b.cpp [LIBS targets...])
+function(puppetry_add_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES} $<TARGET_OBJECTS:puppetry_catch_main>)
+  target_link_libraries(${T_NAME} PRIVATE puppetry::puppetry Catch2::Catch2 ${T_LIBS})
+  target_include_directories(${T_NAME} PRIVATE ${PUPPETRY_SOURCE_DIR}/tests/support ${PUPPETRY_SOURCE_DIR}/examples)
+  target_compile_definitions(${T_NAME} PRIVATE
+    PUPPETRY_SOURCE_DIR="${PUPPETRY_SOURCE_DIR}"
+    PUPPETRY_DEFAULT_DATA="${PUPPETRY_DEFAULT_DATA}"
+    PUPPETRY_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  if(NOT MSVC)
+    target_compile_options(${T_NAME} PRIVATE -Wall -Wextra)
+  endif()
+  catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: " PROPERTIES TIMEOUT 600)
+endfunction()
+
+puppetry_add_component_dirs()
