@@ -1,0 +1,26 @@
+# puppetry-bench: the Google Benchmark suite (issue 6). `make bench` runs it through
+# scripts/run-bench.sh, which writes BUILD/bench/bench.json and the Fig. 8 picture/table.
+# Cases whose component header is not in the tree yet are compiled out (__has_include).
+add_executable(puppetry-bench
+  bench_main.cpp
+  bench_search.cpp
+  bench_features.cpp
+  bench_flann.cpp
+  bench_update.cpp
+  bench_asf.cpp)
+target_link_libraries(puppetry-bench PRIVATE puppetry::puppetry benchmark::benchmark)
+if(TARGET puppetry::flann)
+  target_link_libraries(puppetry-bench PRIVATE puppetry::flann)
+  target_compile_definitions(puppetry-bench PRIVATE PUPPETRY_BENCH_HAVE_FLANN=1)
+endif()
+if(TARGET puppetry::json)
+  target_link_libraries(puppetry-bench PRIVATE puppetry::json)
+  target_compile_definitions(puppetry-bench PRIVATE PUPPETRY_BENCH_HAVE_JSON=1)
+endif()
+target_include_directories(puppetry-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PUPPETRY_SOURCE_DIR}/examples)
+target_compile_definitions(puppetry-bench PRIVATE
+  PUPPETRY_SOURCE_DIR="${PUPPETRY_SOURCE_DIR}"
+  PUPPETRY_DEFAULT_DATA="${PUPPETRY_DEFAULT_DATA}")
+if(NOT MSVC)
+  target_compile_options(puppetry-bench PRIVATE -Wall -Wextra)
+endif()

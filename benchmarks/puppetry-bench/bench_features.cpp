@@ -1,0 +1,1 @@
+// puppetry-bench — placeholder until its component lands.
