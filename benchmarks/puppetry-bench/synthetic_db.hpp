@@ -5,6 +5,7 @@
 // fall inside their thresholds, which the query generator below controls directly.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -73,6 +74,7 @@ inline TableShape uniform_shape(int motions, int mu, int joints) {
   for (int i = 0; i < motions; ++i) {
     std::vector<int> a;
     for (int k = 0; k < mu; ++k) a.push_back((i + k) % joints);
+    std::sort(a.begin(), a.end());  // the powerset ranks subsets over ascending joints
     s.active.push_back(a);
     s.constrained.push_back(i % 2 == 0 ? std::vector<int>{} : std::vector<int>{(i + mu) % joints});
   }
