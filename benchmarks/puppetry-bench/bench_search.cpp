@@ -10,6 +10,11 @@
 
 #include <benchmark/benchmark.h>
 
+#if __has_include(<puppetry/exhaustive_search.hpp>) && __has_include(<puppetry/mask_search.hpp>)
+#include <puppetry/exhaustive_search.hpp>
+#include <puppetry/mask_search.hpp>
+#endif
+
 namespace pb = puppetry_bench;
 
 namespace {
@@ -34,9 +39,51 @@ void BM_Baseline(benchmark::State& state) {
   state.SetLabel(c.shape.name);
 }
 
+#if __has_include(<puppetry/exhaustive_search.hpp>) && __has_include(<puppetry/mask_search.hpp>)
+/// The library's searches, on the same database and queries as the baseline. `agree` = share of
+/// the 64 queries on which the search returns the baseline's index (1 = all).
+template <class Search, pb::Sweep S>
+void BM_Library(benchmark::State& state) {
+  pb::SearchCase& c = pb::search_case(S, state.range(0));
+  pb::PaperCase& pc = pb::paper_case(S, state.range(0));
+  Search search(pc.model);
+  std::size_t q = 0;
+  long long index_sum = 0;
+  for (auto _ : state) {
+    const pb::PaperQuery& query = pc.queries[q];
+    q = (q + 1) % pc.queries.size();
+    const puppetry::SearchResult r = search.run(query.q.data(), query.still);
+    benchmark::DoNotOptimize(r.index);
+    index_sum += r.index;
+  }
+  // Agreement with the baseline (outside the timed loop; the baseline table only for <= 2^16).
+  if (c.shape.size() <= (1 << 16)) {
+    pb::BaselineSearch base(c.db, pb::baseline_for(c));
+    int agree = 0;
+    for (std::size_t k = 0; k < c.queries.size(); ++k)
+      agree += base.search(c.queries[k].p, c.queries[k].v, c.queries[k].is_static) ==
+               search.run(pc.queries[k].q.data(), pc.queries[k].still).index;
+    state.counters["agree"] = static_cast<double>(agree) / static_cast<double>(c.queries.size());
+  }
+  state.counters["combinations"] = static_cast<double>(c.shape.size());
+  state.counters["index_sum"] = static_cast<double>(index_sum);
+  state.SetItemsProcessed(state.iterations() * c.shape.size());
+  state.SetLabel(c.shape.name);
+}
+#define PUPPETRY_BENCH_LIBRARY_SEARCHES 1
+#endif
+
 const bool registered = [] {
   pb::register_sweep("BM_BaselineSearch", pb::Sweep::Joints, BM_Baseline<pb::Sweep::Joints>);
   pb::register_sweep("BM_BaselineSearch_Motions", pb::Sweep::Motions, BM_Baseline<pb::Sweep::Motions>);
+#if PUPPETRY_BENCH_LIBRARY_SEARCHES
+  using Ex = puppetry::ExhaustiveSearch<float>;
+  using Mk = puppetry::MaskSearch<float>;
+  pb::register_sweep("BM_ExhaustiveSearch", pb::Sweep::Joints, BM_Library<Ex, pb::Sweep::Joints>);
+  pb::register_sweep("BM_MaskSearch", pb::Sweep::Joints, BM_Library<Mk, pb::Sweep::Joints>);
+  pb::register_sweep("BM_ExhaustiveSearch_Motions", pb::Sweep::Motions, BM_Library<Ex, pb::Sweep::Motions>);
+  pb::register_sweep("BM_MaskSearch_Motions", pb::Sweep::Motions, BM_Library<Mk, pb::Sweep::Motions>);
+#endif
   return true;
 }();
 

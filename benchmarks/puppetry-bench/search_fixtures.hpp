@@ -76,3 +76,81 @@ void register_sweep(const std::string& name, Sweep s, F fn) {
 }
 
 }  // namespace puppetry_bench
+
+#if __has_include(<puppetry/paper_model.hpp>)
+#include <puppetry/paper_model.hpp>
+
+namespace puppetry_bench {
+
+/// The library's model (thresholds + CombinationTable) for a synthetic database.
+inline std::shared_ptr<const puppetry::PaperModel<float>> paper_model_for(const SyntheticDb& db) {
+  const int I = db.shape.motions(), J = db.shape.joints;
+  puppetry::PaperThresholds<float> t;
+  t.motions = I;
+  t.joints = J;
+  for (int i = 0; i < I; ++i)
+    for (int k = 0; k < J; ++k) {
+      t.mean_p.push_back(static_cast<float>(db.p_mean[i][k]));
+      t.mean_v.push_back(static_cast<float>(db.v_mean[i][k]));
+      t.max_dev_p.push_back(static_cast<float>(db.p_thres[i][k]));
+      t.max_dev_v.push_back(static_cast<float>(db.v_thres[i][k]));
+    }
+  t.tau_p = t.max_dev_p;
+  t.tau_v = t.max_dev_v;
+  t.sigma_p = static_cast<float>(db.sigma_p);
+  t.sigma_v = static_cast<float>(db.sigma_v);
+  std::vector<puppetry::JointMask> active, constrained;
+  for (int i = 0; i < I; ++i) {
+    puppetry::JointMask a = 0, c = 0;
+    for (int k : db.shape.active[i]) a |= puppetry::JointMask(1) << k;
+    for (int k : db.shape.constrained[i]) c |= puppetry::JointMask(1) << k;
+    active.push_back(a);
+    constrained.push_back(c);
+  }
+  return std::make_shared<const puppetry::PaperModel<float>>(active, constrained, std::move(t));
+}
+
+/// A query in the PaperFeatures layout (J positions, J velocities) and its `still` mask.
+struct PaperQuery {
+  std::vector<float> q;
+  puppetry::JointMask still = 0;
+};
+
+inline std::vector<PaperQuery> paper_queries(const std::vector<SyntheticQuery>& qs) {
+  std::vector<PaperQuery> out;
+  for (const SyntheticQuery& s : qs) {
+    PaperQuery p;
+    const int J = static_cast<int>(s.p.size());
+    p.q.resize(2 * static_cast<std::size_t>(J));
+    for (int k = 0; k < J; ++k) {
+      p.q[k] = static_cast<float>(s.p[k]);
+      p.q[J + k] = static_cast<float>(s.v[k]);
+      if (s.is_static[k]) p.still |= puppetry::JointMask(1) << k;
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+struct PaperCase {
+  std::shared_ptr<const puppetry::PaperModel<float>> model;
+  std::vector<PaperQuery> queries;
+};
+
+inline PaperCase& paper_case(Sweep s, long long n) {
+  static std::map<std::pair<int, long long>, std::unique_ptr<PaperCase>> cache;
+  auto& slot = cache[{static_cast<int>(s), n}];
+  if (!slot) {
+    SearchCase& c = search_case(s, n);
+    slot = std::make_unique<PaperCase>();
+    slot->model = paper_model_for(c.db);
+    slot->queries = paper_queries(c.queries);
+    if (slot->model->table().size() != n)
+      throw std::runtime_error("puppetry-bench: library table has " + std::to_string(slot->model->table().size()) +
+                               " entries, expected " + std::to_string(n));
+  }
+  return *slot;
+}
+
+}  // namespace puppetry_bench
+#endif

@@ -43,20 +43,20 @@ struct SyntheticQuery {
   std::vector<bool> is_static;      // [joint]: constrained-joint gate input
 };
 
-/// The paper's configuration (Table 1, Fig. 7): 9 motions on the 15 tracker joints; idle, walk x3,
-/// run x3 with 5 active joints, jump low/high with 7 -> 9*31 + 2*127 - ... = 472 entries.
-/// Feet are constrained for idle and walks (the performer walks in place with planted feet).
+/// The paper's configuration (Sect. 6.1, Table 1, Fig. 7; as MotionLabels::paper()): 9 motions on
+/// the 15 tracker joints; idle, walk x3, run x3 with 5 active joints (head, elbows, hands) and the
+/// feet constrained; jump low/high with 7 (those + knees), nothing constrained -> 472 entries.
 inline TableShape paper_shape() {
   // TrackerJoint order (tracker_frame.hpp): 0 head 1 neck 2 lsh 3 rsh 4 lel 5 rel 6 lha 7 rha
   // 8 torso 9 lhip 10 rhip 11 lknee 12 rknee 13 lfoot 14 rfoot.
   TableShape s;
   s.name = "paper";
   s.joints = 15;
-  const std::vector<int> upper = {0, 4, 5, 6, 7};           // head, elbows, hands
-  const std::vector<int> jump = {0, 6, 7, 11, 12, 13, 14};  // head, hands, knees, feet
+  const std::vector<int> upper = {0, 4, 5, 6, 7};
+  const std::vector<int> jump = {0, 4, 5, 6, 7, 11, 12};
   for (int i = 0; i < 7; ++i) {
     s.active.push_back(upper);
-    s.constrained.push_back(i < 4 ? std::vector<int>{13, 14} : std::vector<int>{});
+    s.constrained.push_back({13, 14});
   }
   for (int i = 0; i < 2; ++i) {
     s.active.push_back(jump);
@@ -81,7 +81,8 @@ inline TableShape uniform_shape(int motions, int mu, int joints) {
   return s;
 }
 
-/// Random means in [0.1, 1] m and [0, 2] m/s, thresholds 5-20 % of the range.
+/// Random means in [0.1, 1] m and [0, 2] m/s, thresholds 5-20 % of the range (values rounded to
+/// float, so the float library searches and the double baseline see the same numbers).
 inline SyntheticDb make_db(const TableShape& shape, std::uint32_t seed = 1) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> up(0.1, 1.0), uv(0.0, 2.0), ut(0.05, 0.2);
@@ -92,10 +93,10 @@ inline SyntheticDb make_db(const TableShape& shape, std::uint32_t seed = 1) {
   db.v_mean = db.p_thres = db.v_thres = db.p_mean;
   for (int i = 0; i < I; ++i)
     for (int j = 0; j < J; ++j) {
-      db.p_mean[i][j] = up(rng);
-      db.v_mean[i][j] = uv(rng);
-      db.p_thres[i][j] = ut(rng) * 0.9;
-      db.v_thres[i][j] = ut(rng) * 2.0;
+      db.p_mean[i][j] = static_cast<float>(up(rng));
+      db.v_mean[i][j] = static_cast<float>(uv(rng));
+      db.p_thres[i][j] = static_cast<float>(ut(rng) * 0.9);
+      db.v_thres[i][j] = static_cast<float>(ut(rng) * 2.0);
     }
   db.sigma_p = 0.05;
   db.sigma_v = 0.2;
@@ -117,8 +118,8 @@ inline std::vector<SyntheticQuery> make_queries(const SyntheticDb& db, int count
     q.v.resize(J);
     q.is_static.assign(J, false);
     for (int j = 0; j < J; ++j) {
-      q.p[j] = db.p_mean[i][j] + u(rng) * db.p_thres[i][j];
-      q.v[j] = db.v_mean[i][j] + u(rng) * db.v_thres[i][j];
+      q.p[j] = static_cast<float>(db.p_mean[i][j] + u(rng) * db.p_thres[i][j]);
+      q.v[j] = static_cast<float>(db.v_mean[i][j] + u(rng) * db.v_thres[i][j]);
       q.is_static[j] = u01(rng) < 0.8;
     }
   }
