@@ -113,3 +113,86 @@ TEST_CASE("alloc: HeadingFeatures::compute allocates nothing", "[alloc]") {
   }
 }
 #endif
+
+#if __has_include(<puppetry/exhaustive_search.hpp>) && __has_include(<puppetry/mask_search.hpp>)
+#include <puppetry/exhaustive_search.hpp>
+#include <puppetry/mask_search.hpp>
+
+namespace {
+
+/// A random paper model: the paper's 9-motion labels on 15 joints, or one motion with 12 active
+/// joints on 31 (a 4096-entry table).
+std::shared_ptr<const puppetry::PaperModel<float>> random_model(bool paper, std::mt19937& rng) {
+  using puppetry::JointMask;
+  std::vector<JointMask> active, constrained;
+  int J = 15;
+  if (paper) {
+    const JointMask upper = 0x1u | 0x10u | 0x20u | 0x40u | 0x80u, knees = (1u << 11) | (1u << 12), feet = (1u << 13) | (1u << 14);
+    for (int i = 0; i < 7; ++i) {
+      active.push_back(upper);
+      constrained.push_back(feet);
+    }
+    for (int i = 0; i < 2; ++i) {
+      active.push_back(upper | knees);
+      constrained.push_back(0);
+    }
+  } else {
+    J = 31;
+    active.push_back(0xFFFu << 3);
+    constrained.push_back(1u << 30);
+  }
+  puppetry::PaperThresholds<float> t;
+  t.motions = static_cast<int>(active.size());
+  t.joints = J;
+  std::uniform_real_distribution<float> u(0.1f, 1.0f), ut(0.05f, 0.2f);
+  for (int x = 0; x < t.motions * J; ++x) {
+    t.mean_p.push_back(u(rng));
+    t.mean_v.push_back(2.0f * u(rng));
+    t.max_dev_p.push_back(ut(rng));
+    t.max_dev_v.push_back(2.0f * ut(rng));
+  }
+  t.tau_p = t.max_dev_p;
+  t.tau_v = t.max_dev_v;
+  return std::make_shared<const puppetry::PaperModel<float>>(active, constrained, t);
+}
+
+}  // namespace
+
+TEST_CASE("alloc: ExhaustiveSearch::run and MaskSearch::run allocate nothing", "[alloc]") {
+  std::mt19937 rng(3);
+  for (bool paper : {true, false}) {
+    const auto model = random_model(paper, rng);
+    puppetry::ExhaustiveSearch<float> ex(model);
+    puppetry::MaskSearch<float> mask(model);
+    std::vector<std::vector<float>> queries(64, std::vector<float>(static_cast<std::size_t>(model->dimension())));
+    // Near a random motion's means (about 60 % of the joints within thresholds): MC, HC and DM.
+    std::uniform_real_distribution<float> u(-1.6f, 1.6f);
+    const auto& th = model->thresholds();
+    for (auto& q : queries) {
+      const int i = static_cast<int>(rng() % static_cast<unsigned>(th.motions));
+      for (int k = 0; k < th.joints; ++k) {
+        q[static_cast<std::size_t>(k)] = th.mean_p[th.at(i, k)] + u(rng) * th.tau_p[th.at(i, k)];
+        q[static_cast<std::size_t>(th.joints + k)] = th.mean_v[th.at(i, k)] + u(rng) * th.tau_v[th.at(i, k)];
+      }
+    }
+    puppetry::Intention intention;
+    ex.run(queries[0].data(), puppetry::kAllJoints, intention);  // warm-up
+    mask.run(queries[0].data(), puppetry::kAllJoints, intention);
+    int agree = 0, found = 0;
+    const long long n = allocations_during([&] {
+      for (int k = 0; k < 640; ++k) {
+        const auto& q = queries[static_cast<std::size_t>(k % 64)];
+        const puppetry::JointMask still = (k & 1) ? puppetry::kAllJoints : 0u;
+        const int a = ex.run(q.data(), still, intention).index;
+        const int b = mask.run(q.data(), still, intention).index;
+        agree += a == b;
+        found += a != 0;
+      }
+    });
+    INFO((paper ? "paper 472-entry table" : "4096-entry table"));
+    CHECK(n == 0);
+    CHECK(agree == 640);
+    CHECK(found > 0);
+  }
+}
+#endif
