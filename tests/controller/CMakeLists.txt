@@ -1,0 +1,3 @@
+puppetry_add_test(NAME test_controller SOURCES
+  test_two_bone_ik.cpp
+  test_retarget.cpp)
