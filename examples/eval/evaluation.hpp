@@ -1,0 +1,384 @@
+// puppetry-eval core — the paper's Sect. 6.2.2 leave-one-out evaluation on real clips, and the
+// stronger protocols (clip / subject held out, train on one index and test on another), for the
+// paper-reference recogniser and the default Recogniser. Shared by the program and tests/eval.
+#pragma once
+
+#include <adapters/asf/clip_index.hpp>
+
+#include <puppetry/exhaustive_search.hpp>
+#include <puppetry/features.hpp>
+#include <puppetry/heading_features.hpp>
+#include <puppetry/joint_labels.hpp>
+#include <puppetry/motion_database.hpp>
+#include <puppetry/recogniser.hpp>
+#include <puppetry/thresholds.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace puppetry::eval {
+
+/// The paper's nine motions (Sect. 6.1), in Fig. 9's order.
+inline std::vector<std::string> paper_motions() {
+  return {"idle", "walk_forward", "walk_right", "walk_left", "run_forward", "run_right", "run_left", "jump_low", "jump_high"};
+}
+
+enum class Protocol { SegmentLoo, EveryWindow, ClipLoo, SubjectLoo, TrainTest };
+
+inline const char* protocol_name(Protocol p) {
+  switch (p) {
+    case Protocol::SegmentLoo: return "segment-loo";
+    case Protocol::EveryWindow: return "window-loo";
+    case Protocol::ClipLoo: return "clip-loo";
+    case Protocol::SubjectLoo: return "subject-loo";
+    case Protocol::TrainTest: return "train-test";
+  }
+  return "?";
+}
+
+inline Protocol parse_protocol(const std::string& s) {
+  if (s == "segment-loo") return Protocol::SegmentLoo;
+  if (s == "window-loo" || s == "every-window") return Protocol::EveryWindow;
+  if (s == "clip-loo") return Protocol::ClipLoo;
+  if (s == "subject-loo") return Protocol::SubjectLoo;
+  throw Error("unknown protocol '" + s + "' (segment-loo, window-loo, clip-loo, subject-loo)");
+}
+
+enum class Method { Default, Paper };
+
+/// Everything one evaluation run needs.
+struct Options {
+  Method method = Method::Default;
+  Protocol protocol = Protocol::SegmentLoo;
+  RecogniserConfig config;           ///< default recogniser (window_ms is used by both methods)
+  MotionLabels labels = MotionLabels::paper();  ///< paper mode: active / constrained joints
+  bool paper_mask_search = false;    ///< paper mode: MaskSearch instead of ExhaustiveSearch
+  double paper_slack = 1.0;
+  bool progress = true;
+  int max_folds = 0;                 ///< 0 = all (tests bound the run)
+};
+
+/// A loaded database: clips of every index given, each tagged train and/or test.
+struct LoadedData {
+  MotionDatabase<HeadingFeatures> db;
+  std::vector<std::uint8_t> clip_train, clip_test;
+  LoadedData() : db(paper_motions(), HeadingFeatures(2)) {}
+};
+
+/// Reads index files and their clips (each subject's ASF once). Errors name the index and line,
+/// or the clip and frame.
+inline void add_index(LoadedData& data, const std::string& index_path, bool train, bool test, bool progress = true) {
+  auto rows = asf::read_clip_index(index_path);
+  asf::ClipLoader loader;
+  for (const auto& r : rows) {
+    if (progress) std::fprintf(stderr, "\rloading %-40s", r.file.c_str());
+    Clip c = loader.load(r);
+    std::vector<LabelSegment> segs;
+    for (const auto& s : r.segments) segs.push_back({s.cls, s.first, s.last});
+    data.db.add_clip(c, r.subject, r.cls, segs);
+    data.clip_train.push_back(train ? 1 : 0);
+    data.clip_test.push_back(test ? 1 : 0);
+  }
+  if (progress) std::fprintf(stderr, "\r%-60s\r", "");
+}
+
+/// Results of one evaluation. Confusion rows = true motion, columns = recognised motion, last
+/// column = DM.
+struct Scores {
+  std::vector<std::string> motions;
+  std::vector<std::vector<long>> confusion;
+  long windows = 0, correct = 0, dm = 0, hc = 0;
+  long trained_windows = 0, trained_correct = 0;  ///< windows whose class had training data in their fold
+  long negatives = 0, negatives_dm = 0, negatives_hc = 0;  ///< windows in `other` segments
+  long other_rows = 0, other_rows_dm = 0, other_rows_hc = 0;  ///< every window of other:... rows
+  int folds = 0;
+  std::vector<std::string> untrained_classes;  ///< classes that lacked training data in some fold
+  double seconds = 0.0;
+
+  void init(const std::vector<std::string>& m) {
+    motions = m;
+    confusion.assign(m.size(), std::vector<long>(m.size() + 1, 0));
+  }
+  double accuracy() const { return windows ? double(correct) / windows : 0.0; }
+  double trained_accuracy() const { return trained_windows ? double(trained_correct) / trained_windows : 0.0; }
+  double dm_share() const { return windows ? double(dm) / windows : 0.0; }
+  double class_accuracy(int c) const {
+    long n = 0;
+    for (long v : confusion[c]) n += v;
+    return n ? double(confusion[c][c]) / n : -1.0;
+  }
+  long class_windows(int c) const {
+    long n = 0;
+    for (long v : confusion[c]) n += v;
+    return n;
+  }
+  double mean_class_accuracy() const {
+    double s = 0;
+    int n = 0;
+    for (std::size_t c = 0; c < motions.size(); ++c)
+      if (class_windows(static_cast<int>(c)) > 0) { s += class_accuracy(static_cast<int>(c)); ++n; }
+    return n ? s / n : 0.0;
+  }
+};
+
+/// Paper-mode model of one fold: PaperFeatures of every window, max-deviation thresholds, the
+/// table, Algorithm 1 (exhaustive) or MaskSearch. Constrained gate off (mocap input is
+/// translated locomotion).
+struct PaperFeatureCache {
+  PaperFeatures<float> fs;
+  Eigen::MatrixXf f;  ///< 2K x windows
+  int window_frames = 0;
+};
+
+inline void compute_paper_features(const MotionDatabase<HeadingFeatures>& db, PaperFeatureCache& cache) {
+  cache.window_frames = db.window_frames;
+  cache.f.resize(cache.fs.dimension(), static_cast<Eigen::Index>(db.windows.size()));
+  FeatureWindow w(db.window_frames);
+  int last_clip = -1, last_frame = -2;
+  for (std::size_t wi = 0; wi < db.windows.size(); ++wi) {
+    const WindowInfo& info = db.windows[wi];
+    const DatabaseClip& c = db.clips[static_cast<std::size_t>(info.clip)];
+    if (info.clip != last_clip || info.last != last_frame + 1) {
+      w.clear();
+      for (int t = info.first; t <= info.last; ++t) w.push(c.frames[static_cast<std::size_t>(t)]);
+    } else {
+      w.push(c.frames[static_cast<std::size_t>(info.last)]);
+    }
+    last_clip = info.clip;
+    last_frame = info.last;
+    cache.fs.compute(w, cache.f.col(static_cast<Eigen::Index>(wi)).data());
+  }
+}
+
+/// One fold: the windows scored and the windows trained on.
+struct Fold {
+  std::string name;
+  std::vector<int> test;
+  std::vector<int> train;
+};
+
+/// Builds the folds of a protocol over the loaded data.
+inline std::vector<Fold> make_folds(const LoadedData& data, Protocol p) {
+  const auto& db = data.db;
+  const int W = db.window_frames;
+  std::vector<Fold> folds;
+  auto trainable = [&](int w) {
+    const WindowInfo& i = db.windows[static_cast<std::size_t>(w)];
+    return i.label >= 0 && data.clip_train[static_cast<std::size_t>(i.clip)];
+  };
+  auto testable = [&](int w) {
+    const WindowInfo& i = db.windows[static_cast<std::size_t>(w)];
+    return data.clip_test[static_cast<std::size_t>(i.clip)] && (i.label >= 0 || i.outside ||
+           db.clips[static_cast<std::size_t>(i.clip)].row_class.rfind("other", 0) == 0);
+  };
+  const int N = static_cast<int>(db.windows.size());
+  if (p == Protocol::TrainTest) {
+    Fold f;
+    f.name = "train-test";
+    for (int w = 0; w < N; ++w) {
+      if (testable(w)) f.test.push_back(w);
+      if (trainable(w)) f.train.push_back(w);
+    }
+    folds.push_back(std::move(f));
+    return folds;
+  }
+  if (p == Protocol::SubjectLoo || p == Protocol::ClipLoo) {
+    const int groups = p == Protocol::SubjectLoo ? static_cast<int>(db.subjects.size()) : static_cast<int>(db.clips.size());
+    for (int g = 0; g < groups; ++g) {
+      Fold f;
+      f.name = p == Protocol::SubjectLoo ? "subject " + db.subjects[static_cast<std::size_t>(g)]
+                                         : "clip " + db.clips[static_cast<std::size_t>(g)].name;
+      for (int w = 0; w < N; ++w) {
+        const WindowInfo& i = db.windows[static_cast<std::size_t>(w)];
+        const int key = p == Protocol::SubjectLoo ? i.subject : i.clip;
+        if (key == g) {
+          if (testable(w)) f.test.push_back(w);
+        } else if (trainable(w)) {
+          f.train.push_back(w);
+        }
+      }
+      if (!f.test.empty()) folds.push_back(std::move(f));
+    }
+    return folds;
+  }
+  // Segment-LOO (the paper's): every clip cut into consecutive non-overlapping blocks of W
+  // frames; the window spanning a block is held out and every window overlapping it is
+  // excluded from training. Window-LOO: every window ending in the block is scored, and every
+  // window overlapping any of them is excluded.
+  for (int w = 0; w < N; ++w) {
+    const WindowInfo& i = db.windows[static_cast<std::size_t>(w)];
+    if ((i.last + 1) % W != 0) continue;  // block end
+    Fold f;
+    f.name = db.clips[static_cast<std::size_t>(i.clip)].name + "@" + std::to_string(i.last);
+    int lo = i.first, hi = i.last;
+    if (p == Protocol::SegmentLoo) {
+      if (testable(w)) f.test.push_back(w);
+    } else {
+      for (int v = w; v >= 0 && v > w - W; --v) {
+        const WindowInfo& j = db.windows[static_cast<std::size_t>(v)];
+        if (j.clip != i.clip) break;
+        if (testable(v)) f.test.push_back(v);
+        lo = std::min(lo, j.first);
+      }
+    }
+    if (f.test.empty()) continue;
+    for (int v = 0; v < N; ++v) {
+      const WindowInfo& j = db.windows[static_cast<std::size_t>(v)];
+      if (j.clip == i.clip && j.first <= hi && lo <= j.last) continue;
+      if (trainable(v)) f.train.push_back(v);
+    }
+    folds.push_back(std::move(f));
+  }
+  // The last partial block of each clip (frames after the last full block) is scored in
+  // window-LOO too, so every window is held out once.
+  if (p == Protocol::EveryWindow) {
+    for (std::size_t c = 0; c < db.clips.size(); ++c) {
+      int last_w = -1;
+      for (int w = 0; w < N; ++w)
+        if (db.windows[static_cast<std::size_t>(w)].clip == static_cast<int>(c)) last_w = w;
+      if (last_w < 0) continue;
+      const WindowInfo& i = db.windows[static_cast<std::size_t>(last_w)];
+      if ((i.last + 1) % W == 0) continue;
+      Fold f;
+      f.name = db.clips[c].name + "@tail";
+      int lo = i.first;
+      for (int v = last_w; v >= 0; --v) {
+        const WindowInfo& j = db.windows[static_cast<std::size_t>(v)];
+        if (j.clip != static_cast<int>(c) || (j.last + 1) % W == 0) break;
+        if (testable(v)) f.test.push_back(v);
+        lo = std::min(lo, j.first);
+      }
+      if (f.test.empty()) continue;
+      for (int v = 0; v < N; ++v) {
+        const WindowInfo& j = db.windows[static_cast<std::size_t>(v)];
+        if (j.clip == static_cast<int>(c) && j.first <= i.last && lo <= j.last) continue;
+        if (trainable(v)) f.train.push_back(v);
+      }
+      folds.push_back(std::move(f));
+    }
+  }
+  return folds;
+}
+
+/// Classes that have training windows from one subject only (they cannot be scored in
+/// subject-LOO) or one clip only (clip-LOO).
+inline std::vector<std::string> single_source_classes(const LoadedData& data, bool by_subject) {
+  const auto& db = data.db;
+  std::vector<std::set<int>> src(db.motions.size());
+  for (const auto& w : db.windows)
+    if (w.label >= 0 && data.clip_train[static_cast<std::size_t>(w.clip)]) src[static_cast<std::size_t>(w.label)].insert(by_subject ? w.subject : w.clip);
+  std::vector<std::string> out;
+  for (std::size_t c = 0; c < src.size(); ++c)
+    if (src[c].size() == 1) out.push_back(db.motions[c]);
+  return out;
+}
+
+/// Runs the evaluation. `prediction(fold, window)` hooks (tests) may be empty.
+inline Scores evaluate(LoadedData& data, const Options& opt) {
+  auto& db = data.db;
+  Scores s;
+  s.init(db.motions);
+  const auto t0 = std::chrono::steady_clock::now();
+  const int W = FeatureWindow::frames_for(opt.config.window_ms, db.rate);
+  if (db.features.parts != opt.config.parts) {
+    db.features = HeadingFeatures(opt.config.parts, db.rate);
+    db.window_frames = 0;
+  }
+  if (db.window_frames != W) db.build_windows(W);
+  std::vector<Fold> folds = make_folds(data, opt.protocol);
+  if (opt.max_folds > 0 && static_cast<int>(folds.size()) > opt.max_folds) {
+    // keep an even spread of folds
+    std::vector<Fold> kept;
+    const double step = double(folds.size()) / opt.max_folds;
+    for (int i = 0; i < opt.max_folds; ++i) kept.push_back(std::move(folds[static_cast<std::size_t>(i * step)]));
+    folds = std::move(kept);
+  }
+  PaperFeatureCache paper;
+  if (opt.method == Method::Paper) compute_paper_features(db, paper);
+  std::set<std::string> untrained;
+  const int I = static_cast<int>(db.motions.size());
+  for (std::size_t fi = 0; fi < folds.size(); ++fi) {
+    const Fold& f = folds[fi];
+    if (opt.progress)
+      std::fprintf(stderr, "\r%s %s fold %zu/%zu (%s)        ", opt.method == Method::Paper ? "paper" : "default",
+                   protocol_name(opt.protocol), fi + 1, folds.size(), f.name.c_str());
+    std::vector<int> per_class(static_cast<std::size_t>(I), 0);
+    for (int w : f.train) per_class[static_cast<std::size_t>(db.windows[static_cast<std::size_t>(w)].label)]++;
+    std::vector<int> predicted(f.test.size(), -1);
+    std::vector<Mode> mode(f.test.size(), Mode::DM);
+    if (f.train.empty()) continue;
+    if (opt.method == Method::Default) {
+      auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, f.train, opt.config));
+      Recogniser<> rec(model);
+      Intention it;
+      for (std::size_t t = 0; t < f.test.size(); ++t) {
+        rec.recognise(db.raw.col(f.test[t]).data(), it);
+        predicted[t] = it.motion;
+        mode[t] = it.mode;
+      }
+    } else {
+      // Paper reference: motions without training windows in this fold cannot be in the table;
+      // they keep their labels but get a window far away (never valid).
+      std::vector<std::vector<std::vector<float>>> per_motion(static_cast<std::size_t>(I));
+      for (int w : f.train) {
+        const int l = db.windows[static_cast<std::size_t>(w)].label;
+        const float* col = paper.f.col(w).data();
+        per_motion[static_cast<std::size_t>(l)].emplace_back(col, col + paper.fs.dimension());
+      }
+      const int K = paper.fs.joint_count();
+      for (auto& pm : per_motion)
+        if (pm.empty()) pm.push_back(std::vector<float>(static_cast<std::size_t>(2 * K), 1e6f));
+      MotionLabels labels = opt.labels;
+      auto th = paper_thresholds<float>(per_motion, K, opt.paper_slack, labels.active_masks());
+      auto pm = std::make_shared<const PaperModel<float>>(labels, th);
+      ExhaustiveSearch<float> ex(pm);
+      for (std::size_t t = 0; t < f.test.size(); ++t) {
+        const SearchResult r = ex.run(paper.f.col(f.test[t]).data(), kAllJoints);
+        predicted[t] = r.motion;
+        mode[t] = r.index == 0 ? Mode::DM : (r.g_u ? Mode::HC : Mode::MC);
+      }
+    }
+    ++s.folds;
+    for (std::size_t t = 0; t < f.test.size(); ++t) {
+      const WindowInfo& wi = db.windows[static_cast<std::size_t>(f.test[t])];
+      const bool other_row = db.clips[static_cast<std::size_t>(wi.clip)].row_class.rfind("other", 0) == 0;
+      if (other_row) {
+        ++s.other_rows;
+        if (mode[t] == Mode::DM) ++s.other_rows_dm;
+        if (mode[t] == Mode::HC) ++s.other_rows_hc;
+      }
+      if (wi.outside) {
+        ++s.negatives;
+        if (mode[t] == Mode::DM) ++s.negatives_dm;
+        if (mode[t] == Mode::HC) ++s.negatives_hc;
+      }
+      if (wi.label < 0) continue;
+      const int truth = wi.label, p = predicted[t];
+      ++s.windows;
+      s.confusion[static_cast<std::size_t>(truth)][static_cast<std::size_t>(p < 0 ? I : p)]++;
+      if (p == truth) ++s.correct;
+      if (mode[t] == Mode::DM) ++s.dm;
+      if (mode[t] == Mode::HC) ++s.hc;
+      if (per_class[static_cast<std::size_t>(truth)] > 0) {
+        ++s.trained_windows;
+        if (p == truth) ++s.trained_correct;
+      } else {
+        untrained.insert(db.motions[static_cast<std::size_t>(truth)]);
+      }
+    }
+  }
+  if (opt.progress) std::fprintf(stderr, "\r%-100s\r", "");
+  s.untrained_classes.assign(untrained.begin(), untrained.end());
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+}  // namespace puppetry::eval

@@ -1,0 +1,273 @@
+// puppetry-eval — reproduces the paper's Sect. 6.2.2 activity-recognition evaluation on real
+// clips (leave-one-out over segments, Fig. 9's confusion matrix) and goes further: clip- and
+// subject-held-out protocols, train/test on two indexes, window sweeps, paper mode vs default.
+#include "evaluation.hpp"
+#include <puppetry/mask_search.hpp>
+
+#include <puppetry/io/labels_json.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+using namespace puppetry;
+
+namespace {
+
+const char* kUsage =
+    "usage: puppetry-eval [--train INDEX.tsv]... [--test INDEX.tsv]... [options]\n"
+    "  --train FILE         clip index to train on (repeatable; default ../shared/data/cmu/INDEX.tsv)\n"
+    "  --test FILE          clip index to test on (repeatable); with --train: train on one set, test on the other\n"
+    "  --protocol P         segment-loo (the paper's) | window-loo | clip-loo | subject-loo  [segment-loo]\n"
+    "  --mode M             default | paper (PaperFeatures + max-deviation thresholds + table + Algorithm 1)\n"
+    "  --features F         heading | paper  (paper implies --mode paper)\n"
+    "  --search S           brute | flann (default mode) ; exhaustive | mask (paper mode)\n"
+    "  --labels FILE        joint labels JSON for paper mode [data/labels/paper.json]\n"
+    "  --window-ms MS       window length [default mode 512, paper mode 256]\n"
+    "  --sweep-window LIST  e.g. 16,32,64,128,256,512: accuracy per window length\n"
+    "  --json               print the results as JSON on stdout\n"
+    "  --confusion-svg FILE write the confusion matrix as SVG\n"
+    "  --max-folds N        evaluate an even spread of N folds only\n"
+    "  default recogniser levers: --k N --pca N --root-weight W --parts P --balance B --percentile Q\n"
+    "    --slack S --dm-parts N --part-candidates N --per-dim-scale --calibrate subject|clip|window\n"
+    "  --quiet              no progress on stderr\n";
+
+[[noreturn]] void usage_error(const std::string& msg) {
+  std::fprintf(stderr, "puppetry-eval: %s\n%s", msg.c_str(), kUsage);
+  std::exit(2);
+}
+
+double parse_double(const std::string& opt, const std::string& v) {
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !std::isfinite(d)) usage_error(opt + ": '" + v + "' is not a number");
+  return d;
+}
+int parse_int(const std::string& opt, const std::string& v) {
+  const double d = parse_double(opt, v);
+  if (d != std::floor(d)) usage_error(opt + ": '" + v + "' is not an integer");
+  return static_cast<int>(d);
+}
+
+std::string pct(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", 100.0 * v);
+  return b;
+}
+
+void write_svg(const std::string& path, const eval::Scores& s, const std::string& title) {
+  std::ofstream o(path);
+  if (!o) throw Error("cannot write " + path);
+  const int I = static_cast<int>(s.motions.size());
+  const int cell = 46, left = 120, top = 90;
+  const int w = left + cell * (I + 1) + 20, h = top + cell * I + 40;
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' font-family='sans-serif' font-size='11'>\n";
+  o << "<text x='10' y='18' font-size='13'>" << title << "</text>\n";
+  for (int c = 0; c <= I; ++c) {
+    const std::string n = c < I ? s.motions[static_cast<std::size_t>(c)] : "DM";
+    o << "<text transform='translate(" << left + c * cell + cell / 2 << "," << top - 6 << ") rotate(-45)'>" << n << "</text>\n";
+  }
+  for (int r = 0; r < I; ++r) {
+    const long n = s.class_windows(r);
+    o << "<text x='" << left - 6 << "' y='" << top + r * cell + cell / 2 + 4 << "' text-anchor='end'>" << s.motions[static_cast<std::size_t>(r)]
+      << "</text>\n";
+    for (int c = 0; c <= I; ++c) {
+      const double v = n ? double(s.confusion[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)]) / n : 0.0;
+      const int shade = static_cast<int>(255 - 200 * v);
+      o << "<rect x='" << left + c * cell << "' y='" << top + r * cell << "' width='" << cell << "' height='" << cell
+        << "' fill='rgb(" << shade << "," << shade << ",255)' stroke='#ccc'/>\n";
+      if (n)
+        o << "<text x='" << left + c * cell + cell / 2 << "' y='" << top + r * cell + cell / 2 + 4 << "' text-anchor='middle'>"
+          << pct(v) << "</text>\n";
+    }
+  }
+  o << "<text x='10' y='" << h - 12 << "'>rows: true motion (windows), columns: recognised; % of row. accuracy "
+    << pct(s.accuracy()) << " %, mean per class " << pct(s.mean_class_accuracy()) << " %</text>\n</svg>\n";
+}
+
+nlohmann::json to_json(const eval::Scores& s, const eval::Options& opt, int combinations) {
+  nlohmann::json j;
+  j["protocol"] = eval::protocol_name(opt.protocol);
+  j["mode"] = opt.method == eval::Method::Paper ? "paper" : "default";
+  j["window_ms"] = opt.config.window_ms;
+  j["accuracy"] = s.accuracy();
+  j["mean_class_accuracy"] = s.mean_class_accuracy();
+  j["trained_class_accuracy"] = s.trained_accuracy();
+  j["classes"] = s.motions;
+  j["confusion"] = s.confusion;
+  j["windows"] = s.windows;
+  j["dm_share"] = s.dm_share();
+  j["hc_share"] = s.windows ? double(s.hc) / s.windows : 0.0;
+  j["combinations"] = combinations;
+  j["folds"] = s.folds;
+  nlohmann::json pc;
+  for (std::size_t c = 0; c < s.motions.size(); ++c)
+    pc[s.motions[c]] = s.class_windows(static_cast<int>(c)) ? nlohmann::json(s.class_accuracy(static_cast<int>(c))) : nlohmann::json(nullptr);
+  j["class_accuracy"] = pc;
+  j["untrained_classes"] = s.untrained_classes;
+  j["negatives"] = {{"windows", s.negatives},
+                    {"dm_share", s.negatives ? double(s.negatives_dm) / s.negatives : 0.0},
+                    {"hc_share", s.negatives ? double(s.negatives_hc) / s.negatives : 0.0}};
+  j["other_rows"] = {{"windows", s.other_rows},
+                     {"dm_share", s.other_rows ? double(s.other_rows_dm) / s.other_rows : 0.0},
+                     {"hc_share", s.other_rows ? double(s.other_rows_hc) / s.other_rows : 0.0}};
+  if (opt.method == eval::Method::Paper) j["constrained_gate"] = "off (mocap input is translated locomotion)";
+  j["seconds"] = s.seconds;
+  return j;
+}
+
+void print_text(const eval::Scores& s, const eval::Options& opt, int combinations) {
+  const int I = static_cast<int>(s.motions.size());
+  std::printf("%s, %s, window %.0f ms (%d frames at 30 Hz), %d folds, %ld scored windows, %.1f s\n",
+              opt.method == eval::Method::Paper ? "paper mode" : "default recogniser", eval::protocol_name(opt.protocol),
+              opt.config.window_ms, FeatureWindow::frames_for(opt.config.window_ms, 30.0), s.folds, s.windows, s.seconds);
+  if (opt.method == eval::Method::Paper)
+    std::printf("paper mode: PaperFeatures, max-deviation thresholds, %d-entry table, %s; constrained gate OFF "
+                "(mocap input is translated locomotion)\n",
+                combinations, opt.paper_mask_search ? "MaskSearch" : "Algorithm 1 (exhaustive)");
+  std::printf("overall accuracy        %6s %%\n", pct(s.accuracy()).c_str());
+  std::printf("mean per-class accuracy %6s %%\n", pct(s.mean_class_accuracy()).c_str());
+  std::printf("trained-class accuracy  %6s %%  (windows whose class had training data in their fold)\n", pct(s.trained_accuracy()).c_str());
+  std::printf("DM share                %6s %%   HC share %s %%\n", pct(s.dm_share()).c_str(),
+              pct(s.windows ? double(s.hc) / s.windows : 0.0).c_str());
+  if (s.negatives)
+    std::printf("outside the database (`other` segments, %ld windows): DM %s %%, HC %s %%, DM or HC %s %%\n", s.negatives,
+                pct(double(s.negatives_dm) / s.negatives).c_str(), pct(double(s.negatives_hc) / s.negatives).c_str(),
+                pct(double(s.negatives_dm + s.negatives_hc) / s.negatives).c_str());
+  if (s.other_rows)
+    std::printf("other:... rows (all %ld windows): DM %s %%, HC %s %%\n", s.other_rows, pct(double(s.other_rows_dm) / s.other_rows).c_str(),
+                pct(double(s.other_rows_hc) / s.other_rows).c_str());
+  if (!s.untrained_classes.empty()) {
+    std::printf("classes without training data in their fold (cannot be scored):");
+    for (const auto& c : s.untrained_classes) std::printf(" %s", c.c_str());
+    std::printf("\n");
+  }
+  std::printf("\nper class (rows true, columns recognised, %% of row; last column DM)\n%-13s %6s", "", "n");
+  for (int c = 0; c < I; ++c) std::printf(" %6.6s", s.motions[static_cast<std::size_t>(c)].c_str() + (s.motions[static_cast<std::size_t>(c)].size() > 6 ? s.motions[static_cast<std::size_t>(c)].size() - 6 : 0));
+  std::printf("     DM   acc\n");
+  for (int r = 0; r < I; ++r) {
+    const long n = s.class_windows(r);
+    std::printf("%-13s %6ld", s.motions[static_cast<std::size_t>(r)].c_str(), n);
+    for (int c = 0; c <= I; ++c)
+      std::printf(" %6s", n ? pct(double(s.confusion[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)]) / n).c_str() : "-");
+    std::printf(" %5s\n", n ? pct(s.class_accuracy(r)).c_str() : "-");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    std::vector<std::string> train, test;
+    eval::Options opt;
+    bool json = false, window_set = false;
+    std::string svg, labels_path, search = "", features = "heading", mode = "default";
+    std::vector<double> sweep;
+    for (int a = 1; a < argc; ++a) {
+      const std::string o = argv[a];
+      auto val = [&]() -> std::string {
+        if (a + 1 >= argc) usage_error(o + " needs a value");
+        return argv[++a];
+      };
+      if (o == "--train") train.push_back(val());
+      else if (o == "--test") test.push_back(val());
+      else if (o == "--protocol") opt.protocol = eval::parse_protocol(val());
+      else if (o == "--mode") mode = val();
+      else if (o == "--features") features = val();
+      else if (o == "--search") search = val();
+      else if (o == "--labels") labels_path = val();
+      else if (o == "--window-ms") { opt.config.window_ms = parse_double(o, val()); window_set = true; }
+      else if (o == "--sweep-window") {
+        std::stringstream ss(val());
+        std::string t;
+        while (std::getline(ss, t, ',')) sweep.push_back(parse_double(o, t));
+      } else if (o == "--json") json = true;
+      else if (o == "--confusion-svg") svg = val();
+      else if (o == "--max-folds") opt.max_folds = parse_int(o, val());
+      else if (o == "--k") opt.config.k = parse_int(o, val());
+      else if (o == "--pca") opt.config.pca_dims = parse_int(o, val());
+      else if (o == "--root-weight") opt.config.root_weight = parse_double(o, val());
+      else if (o == "--parts") opt.config.parts = parse_int(o, val());
+      else if (o == "--balance") opt.config.balance = parse_double(o, val());
+      else if (o == "--percentile") opt.config.percentile = parse_double(o, val());
+      else if (o == "--slack") { opt.config.slack = parse_double(o, val()); opt.paper_slack = opt.config.slack; }
+      else if (o == "--dm-parts") opt.config.dm_out_parts = parse_int(o, val());
+      else if (o == "--part-candidates") opt.config.part_candidates = parse_int(o, val());
+      else if (o == "--per-dim-scale") opt.config.per_block_scale = false;
+      else if (o == "--calibrate") {
+        const std::string c = val();
+        if (c == "subject") opt.config.calibrate = RecogniserConfig::kAcrossSubject;
+        else if (c == "clip") opt.config.calibrate = RecogniserConfig::kAcrossClip;
+        else if (c == "window") opt.config.calibrate = RecogniserConfig::kAcrossWindow;
+        else usage_error("--calibrate: subject, clip or window");
+      } else if (o == "--quiet") opt.progress = false;
+      else if (o == "--help" || o == "-h") { std::printf("%s", kUsage); return 0; }
+      else usage_error("unknown option " + o);
+    }
+    if (features == "paper") mode = "paper";
+    else if (features != "heading") usage_error("--features: heading or paper");
+    if (mode == "paper") opt.method = eval::Method::Paper;
+    else if (mode != "default") usage_error("--mode: default or paper");
+    if (opt.method == eval::Method::Paper) {
+      if (search.empty() || search == "exhaustive") opt.paper_mask_search = false;
+      else if (search == "mask") opt.paper_mask_search = true;
+      else usage_error("--search in paper mode: exhaustive or mask");
+      if (!window_set) opt.config.window_ms = 256.0;
+      const std::string lp = labels_path.empty() ? std::string(PUPPETRY_EVAL_SOURCE_DIR "/data/labels/paper.json") : labels_path;
+      opt.labels = read_labels_json(lp);
+    } else {
+      if (!(search.empty() || search == "brute" || search == "flann"))
+        usage_error("--search in default mode: brute or flann");
+      if (!labels_path.empty()) opt.labels = read_labels_json(labels_path);
+    }
+    opt.config.validate();
+    if (train.empty()) train.push_back(PUPPETRY_EVAL_DEFAULT_DATA "/cmu/INDEX.tsv");
+    eval::LoadedData data;
+    data.db = MotionDatabase<HeadingFeatures>(eval::paper_motions(), HeadingFeatures(opt.config.parts));
+    for (const auto& t : train) eval::add_index(data, t, true, test.empty(), opt.progress);
+    for (const auto& t : test) eval::add_index(data, t, false, true, opt.progress);
+    if (!test.empty()) opt.protocol = eval::Protocol::TrainTest;
+    const int combinations = opt.method == eval::Method::Paper ? CombinationTable(opt.labels.active_masks()).size() : 0;
+
+    if (opt.protocol == eval::Protocol::SubjectLoo || opt.protocol == eval::Protocol::ClipLoo) {
+      const auto single = eval::single_source_classes(data, opt.protocol == eval::Protocol::SubjectLoo);
+      if (!single.empty() && !json) {
+        std::printf("%s: classes with one %s only (no training data when it is held out):", eval::protocol_name(opt.protocol),
+                    opt.protocol == eval::Protocol::SubjectLoo ? "subject" : "clip");
+        for (const auto& c : single) std::printf(" %s", c.c_str());
+        std::printf("\n");
+      }
+    }
+
+    if (!sweep.empty()) {
+      nlohmann::json arr = nlohmann::json::array();
+      if (!json) std::printf("%-9s %7s %9s %9s %9s %7s %8s\n", "window_ms", "frames", "accuracy", "mean_cls", "trained", "DM", "windows");
+      for (double ms : sweep) {
+        opt.config.window_ms = ms;
+        const eval::Scores s = eval::evaluate(data, opt);
+        if (json) arr.push_back(to_json(s, opt, combinations));
+        else
+          std::printf("%-9.0f %7d %9s %9s %9s %7s %8ld\n", ms, FeatureWindow::frames_for(ms, 30.0), pct(s.accuracy()).c_str(),
+                      pct(s.mean_class_accuracy()).c_str(), pct(s.trained_accuracy()).c_str(), pct(s.dm_share()).c_str(), s.windows);
+        std::fflush(stdout);
+      }
+      if (json) std::cout << arr.dump(2) << "\n";
+      return 0;
+    }
+    const eval::Scores s = eval::evaluate(data, opt);
+    if (json) std::cout << to_json(s, opt, combinations).dump(2) << "\n";
+    else print_text(s, opt, combinations);
+    if (!svg.empty())
+      write_svg(svg, s, std::string(opt.method == eval::Method::Paper ? "paper mode" : "default recogniser") + ", " +
+                            eval::protocol_name(opt.protocol) + ", " + std::to_string(static_cast<int>(opt.config.window_ms)) + " ms");
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "puppetry-eval: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,428 @@
+// puppetry — Recogniser: the data-driven default intention recogniser (paper Sect. 4.4 / Eq. 5
+// re-read per DESIGN.md item 6): k nearest windows of the whole database in a compact
+// standardised feature space, class-balanced voting for the motion, and DM / HC / MC decided
+// per body part against thresholds calibrated on the training windows themselves.
+#pragma once
+
+#include <puppetry/body_parts.hpp>
+#include <puppetry/feature_window.hpp>
+#include <puppetry/heading_features.hpp>
+#include <puppetry/intention.hpp>
+#include <puppetry/motion_database.hpp>
+#include <puppetry/tracker_frame.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+namespace puppetry {
+
+/// Parameters of the default recogniser. Defaults are the measured best on the CMU clips
+/// (docs/readme/35-reproducing-the-paper.md says how each was measured).
+struct RecogniserConfig {
+  double window_ms = 512.0;    ///< window length (the lever that mattered most)
+  int parts = 2;               ///< HeadingFeatures sub-windows
+  double root_weight = 5.0;    ///< weight of the yaw-rate and vertical-velocity blocks
+  bool per_block_scale = true; ///< one standard deviation per feature block (else per dimension)
+  int pca_dims = 16;           ///< PCA dimensions of the search space (<= 0: none)
+  int k = 9;                   ///< neighbours voting
+  double balance = 1.0;        ///< vote weight (n_max / n_class)^balance; 0 = plain majority
+  int part_candidates = 8;     ///< nearest windows of the recognised motion the body parts are compared with
+  double percentile = 0.99;    ///< threshold = this quantile of calibration per-part distances
+  double slack = 1.0;          ///< thresholds multiplied by this
+  int dm_out_parts = 4;        ///< DM when at least this many of the 6 body parts are out of threshold
+  /// Calibration neighbours come from another subject (when the motion has two in training),
+  /// else another clip, else a non-overlapping window of the same clip.
+  enum Calibrate { kAcrossSubject = 0, kAcrossClip = 1, kAcrossWindow = 2 } calibrate = kAcrossSubject;
+  int max_calibration_windows = 3000;  ///< calibration subsample (evenly strided)
+  int search_every = 1;        ///< search every n-th frame (1 = every frame); in between the last result holds
+
+  void validate() const {
+    if (!(window_ms > 0) || !std::isfinite(window_ms)) throw Error("RecogniserConfig: window_ms must be > 0");
+    if (parts < 1 || parts > 8) throw Error("RecogniserConfig: parts must be in 1..8");
+    if (k < 1 || k > 64) throw Error("RecogniserConfig: k must be in 1..64");
+    if (part_candidates < 1 || part_candidates > 64) throw Error("RecogniserConfig: part_candidates must be in 1..64");
+    if (!(percentile > 0 && percentile <= 1)) throw Error("RecogniserConfig: percentile must be in (0, 1]");
+    if (!(slack > 0)) throw Error("RecogniserConfig: slack must be > 0");
+    if (dm_out_parts < 1 || dm_out_parts > kBodyPartCount + 1) throw Error("RecogniserConfig: dm_out_parts must be in 1..7");
+    if (search_every < 1) throw Error("RecogniserConfig: search_every must be >= 1");
+    if (!(root_weight >= 0) || !std::isfinite(root_weight)) throw Error("RecogniserConfig: root_weight must be >= 0");
+  }
+};
+
+/// What training produced: the search space, the training windows sorted by motion, and the
+/// per-motion, per-body-part thresholds. Built offline by train_recogniser().
+struct RecogniserModel {
+  RecogniserConfig config;
+  std::vector<std::string> motions;
+  HeadingFeatures features{2};
+  double rate = 30.0;
+  int window_frames = 0;
+  FeatureSpace space;
+  Eigen::MatrixXf Y;      ///< projected training windows, out_dims x n (sorted by motion)
+  Eigen::MatrixXf Z;      ///< standardised training windows, in_dims x n (for per-part distances)
+  Eigen::VectorXf ynorm;  ///< squared norms of Y's columns
+  std::vector<int> label, clip, db_window;
+  std::vector<float> time;
+  std::vector<int> class_begin, class_end;  ///< column range of each motion in Y / Z
+  std::vector<double> vote_weight;          ///< per motion
+  Eigen::MatrixXd threshold;                ///< motions x kBodyPartCount, squared distances
+  std::vector<std::vector<int>> part_dims;  ///< per body part, its dims in Z
+  std::vector<std::string> clip_names;
+
+  int size() const { return static_cast<int>(label.size()); }
+  int motion_count() const { return static_cast<int>(motions.size()); }
+};
+
+/// Exact brute-force k-nearest search over the model's columns, cache-friendly (one GEMV over
+/// a contiguous float matrix, then a partial selection). No allocation after construction.
+struct BruteForceSearch {
+  const RecogniserModel* m = nullptr;
+  Eigen::VectorXf dist;
+
+  BruteForceSearch() = default;
+  explicit BruteForceSearch(const RecogniserModel& model) : m(&model), dist(model.size()) {}
+
+  static const char* name() { return "brute"; }
+
+  /// The `k` nearest columns in [begin, end) to q (squared distances, ascending); returns how many.
+  int knn(const float* q, int k, int begin, int end, int* idx, float* d) {
+    const int n = end - begin;
+    if (n <= 0) return 0;
+    const int d_in = static_cast<int>(m->Y.rows());
+    Eigen::Map<const Eigen::VectorXf> Q(q, d_in);
+    auto seg = dist.segment(begin, n);
+    seg.noalias() = m->Y.middleCols(begin, n).transpose() * Q;
+    const float qn = Q.squaredNorm();
+    int found = 0;
+    for (int i = 0; i < n; ++i) {
+      float v = m->ynorm[begin + i] - 2.0f * seg[i] + qn;
+      if (v < 0) v = 0;
+      if (found < k) {
+        int p = found++;
+        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+        d[p] = v;
+        idx[p] = begin + i;
+      } else if (v < d[k - 1]) {
+        int p = k - 1;
+        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+        d[p] = v;
+        idx[p] = begin + i;
+      }
+    }
+    return found;
+  }
+};
+
+namespace detail {
+inline double quantile(std::vector<double>& v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::infinity();
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t a = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t b = std::min(v.size() - 1, a + 1);
+  return v[a] + (pos - a) * (v[b] - v[a]);
+}
+}  // namespace detail
+
+/// Trains the default recogniser on the windows `train` of `db` (labels >= 0 only; others are
+/// ignored): fits the FeatureSpace, stores the windows sorted by motion, and calibrates the
+/// per-part thresholds (for each calibration window, the per-part distance to the nearest of its
+/// motion's `part_candidates` nearest windows from another subject / clip / window; threshold =
+/// `percentile` quantile x slack). Offline: allocates.
+inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& db, const std::vector<int>& train,
+                                        const RecogniserConfig& cfg) {
+  cfg.validate();
+  if (db.features.parts != cfg.parts)
+    throw Error("train_recogniser: database features have " + std::to_string(db.features.parts) +
+                " parts, config " + std::to_string(cfg.parts));
+  RecogniserModel M;
+  M.config = cfg;
+  M.motions = db.motions;
+  M.features = db.features;
+  M.rate = db.rate;
+  M.window_frames = db.window_frames;
+  for (const auto& c : db.clips) M.clip_names.push_back(c.name);
+  const int I = static_cast<int>(db.motions.size());
+  std::vector<int> cols;
+  for (int w : train)
+    if (db.windows[static_cast<std::size_t>(w)].label >= 0) cols.push_back(w);
+  if (cols.empty()) throw Error("train_recogniser: no labelled training windows");
+  std::stable_sort(cols.begin(), cols.end(), [&](int a, int b) {
+    return db.windows[static_cast<std::size_t>(a)].label < db.windows[static_cast<std::size_t>(b)].label;
+  });
+  const int D = db.features.dims();
+  std::vector<int> block_of(static_cast<std::size_t>(D));
+  for (int d = 0; d < D; ++d) block_of[d] = db.features.block_of(d);
+  std::vector<double> w = {1.0, 1.0, cfg.root_weight, cfg.root_weight};
+  M.space.fit(db.raw, cols, block_of, w, cfg.per_block_scale, cfg.pca_dims);
+  const int n = static_cast<int>(cols.size());
+  M.Z.resize(D, n);
+  M.Y.resize(M.space.out_dims, n);
+  M.class_begin.assign(static_cast<std::size_t>(I), 0);
+  M.class_end.assign(static_cast<std::size_t>(I), 0);
+  std::vector<int> subj(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const WindowInfo& wi = db.windows[static_cast<std::size_t>(cols[i])];
+    M.space.standardise(db.raw.col(cols[i]).data(), M.Z.col(i).data());
+    M.space.project(M.Z.col(i).data(), M.Y.col(i).data());
+    M.label.push_back(wi.label);
+    M.clip.push_back(wi.clip);
+    M.db_window.push_back(cols[i]);
+    M.time.push_back(static_cast<float>(wi.time));
+    subj[i] = wi.subject;
+  }
+  for (int c = 0; c < I; ++c) {
+    M.class_begin[c] = static_cast<int>(std::lower_bound(M.label.begin(), M.label.end(), c) - M.label.begin());
+    M.class_end[c] = static_cast<int>(std::upper_bound(M.label.begin(), M.label.end(), c) - M.label.begin());
+  }
+  M.ynorm = M.Y.colwise().squaredNorm().transpose();
+  int nmax = 1;
+  for (int c = 0; c < I; ++c) nmax = std::max(nmax, M.class_end[c] - M.class_begin[c]);
+  M.vote_weight.assign(static_cast<std::size_t>(I), 0.0);
+  for (int c = 0; c < I; ++c) {
+    const int nc = M.class_end[c] - M.class_begin[c];
+    M.vote_weight[c] = nc > 0 ? std::pow(double(nmax) / nc, cfg.balance) : 0.0;
+  }
+  M.part_dims.assign(kBodyPartCount, {});
+  for (int d = 0; d < D; ++d) M.part_dims[static_cast<std::size_t>(db.features.part_of(d))].push_back(d);
+
+  // --- calibration of the per-part thresholds
+  M.threshold = Eigen::MatrixXd::Constant(I, kBodyPartCount, std::numeric_limits<double>::infinity());
+  const int stride = std::max(1, (n + cfg.max_calibration_windows - 1) / cfg.max_calibration_windows);
+  Eigen::VectorXf dist;
+  std::vector<int> cand_i(static_cast<std::size_t>(cfg.part_candidates));
+  std::vector<float> cand_d(static_cast<std::size_t>(cfg.part_candidates));
+  for (int c = 0; c < I; ++c) {
+    const int b = M.class_begin[c], e = M.class_end[c];
+    if (e <= b) continue;
+    std::vector<int> subjects_c, clips_c;
+    for (int i = b; i < e; ++i) {
+      if (std::find(subjects_c.begin(), subjects_c.end(), subj[i]) == subjects_c.end()) subjects_c.push_back(subj[i]);
+      if (std::find(clips_c.begin(), clips_c.end(), M.clip[i]) == clips_c.end()) clips_c.push_back(M.clip[i]);
+    }
+    int level = cfg.calibrate;
+    if (level == RecogniserConfig::kAcrossSubject && subjects_c.size() < 2) level = RecogniserConfig::kAcrossClip;
+    if (level == RecogniserConfig::kAcrossClip && clips_c.size() < 2) level = RecogniserConfig::kAcrossWindow;
+    std::vector<std::vector<double>> samples(kBodyPartCount);
+    dist.resize(e - b);
+    for (int i = b; i < e; i += stride) {
+      const auto yi = M.Y.col(i);
+      dist = (M.Y.middleCols(b, e - b).colwise() - yi).colwise().squaredNorm().transpose();
+      for (int j = b; j < e; ++j) {
+        bool excluded;
+        if (level == RecogniserConfig::kAcrossSubject) excluded = subj[j] == subj[i];
+        else if (level == RecogniserConfig::kAcrossClip) excluded = M.clip[j] == M.clip[i];
+        else excluded = db.overlap(M.db_window[i], M.db_window[j]);
+        if (excluded) dist[j - b] = std::numeric_limits<float>::infinity();
+      }
+      int found = 0;
+      for (int j = 0; j < e - b; ++j) {
+        const float v = dist[j];
+        if (!std::isfinite(v)) continue;
+        if (found < cfg.part_candidates) {
+          int p = found++;
+          while (p > 0 && cand_d[p - 1] > v) { cand_d[p] = cand_d[p - 1]; cand_i[p] = cand_i[p - 1]; --p; }
+          cand_d[p] = v; cand_i[p] = b + j;
+        } else if (v < cand_d[found - 1]) {
+          int p = found - 1;
+          while (p > 0 && cand_d[p - 1] > v) { cand_d[p] = cand_d[p - 1]; cand_i[p] = cand_i[p - 1]; --p; }
+          cand_d[p] = v; cand_i[p] = b + j;
+        }
+      }
+      if (found == 0) continue;
+      for (int p = 0; p < kBodyPartCount; ++p) {
+        double best = std::numeric_limits<double>::infinity();
+        for (int a = 0; a < found; ++a) {
+          double s = 0;
+          for (int d : M.part_dims[p]) {
+            const double t = double(M.Z(d, i)) - M.Z(d, cand_i[a]);
+            s += t * t;
+          }
+          best = std::min(best, s);
+        }
+        samples[p].push_back(best);
+      }
+    }
+    for (int p = 0; p < kBodyPartCount; ++p)
+      if (!samples[p].empty()) M.threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.percentile);
+  }
+  // Motions without calibration samples borrow the loosest threshold of the others.
+  for (int p = 0; p < kBodyPartCount; ++p) {
+    double loosest = 0;
+    for (int c = 0; c < I; ++c)
+      if (std::isfinite(M.threshold(c, p))) loosest = std::max(loosest, M.threshold(c, p));
+    for (int c = 0; c < I; ++c)
+      if (!std::isfinite(M.threshold(c, p))) M.threshold(c, p) = loosest > 0 ? loosest : 1e30;
+  }
+  return M;
+}
+
+/// The default recogniser (runtime). Push TrackerFrames (the 15 TrackerJoints, already
+/// retargeted / normalised), get an Intention. Allocation-free per frame after construction.
+/// `Search` provides knn(q, k, begin, end, idx, dist) over the model's columns (BruteForceSearch;
+/// see flann_recogniser_search.hpp for FLANN).
+template <class Search = BruteForceSearch>
+class Recogniser {
+ public:
+  explicit Recogniser(std::shared_ptr<const RecogniserModel> model)
+      : model_(std::move(model)), window_(model_ ? model_->window_frames : 2), search_(*model_) {
+    if (!model_) throw Error("Recogniser: no model");
+    if (model_->size() == 0) throw Error("Recogniser: model has no windows");
+    const int D = model_->features.dims();
+    raw_.resize(D);
+    z_.resize(D);
+    y_.resize(model_->space.out_dims);
+    idx_.resize(64);
+    dst_.resize(64);
+    votes_.resize(static_cast<std::size_t>(model_->motion_count()));
+    last_good_.fill(Eigen::Vector3d::Zero());
+    ever_good_.fill(false);
+  }
+
+  const RecogniserModel& model() const { return *model_; }
+  const Intention& intention() const { return intention_; }
+  int window_frames() const { return window_.capacity(); }
+
+  /// Forgets the window (after a tracking gap or a change of performer).
+  void reset() {
+    window_.clear();
+    frame_counter_ = 0;
+    intention_ = Intention{};
+  }
+
+  /// Adds one frame and returns the intention for the window ending at it. Untracked or
+  /// non-finite joints hold their last tracked position; until the window is full, or while a
+  /// joint has never been tracked, the intention is DM.
+  const Intention& push(const TrackerFrame& in) {
+    frame_ = in;
+    frame_.joint_count = kTrackerJointCount;
+    bool complete = true;
+    for (int j = 0; j < kTrackerJointCount; ++j) {
+      if (in.tracked(j)) {
+        last_good_[j] = in.position[j];
+        ever_good_[j] = true;
+      } else if (ever_good_[j]) {
+        frame_.position[j] = last_good_[j];
+      } else {
+        frame_.position[j] = Eigen::Vector3d::Zero();
+        complete = false;
+      }
+    }
+    if (!std::isfinite(frame_.time)) frame_.time = window_.empty() ? 0.0 : window_.newest().time + 1.0 / model_->rate;
+    const double dt = window_.empty() ? 0.0 : frame_.time - window_.newest().time;
+    window_.push(frame_);
+    if (!complete || !window_.full()) {
+      intention_ = Intention{};
+      frame_counter_ = 0;
+      return intention_;
+    }
+    if (frame_counter_++ % model_->config.search_every != 0) {
+      if (intention_.clip >= 0 && dt > 0) intention_.clip_time += dt;
+      return intention_;
+    }
+    model_->features.compute(window_, model_->rate, raw_.data());
+    recognise(raw_.data(), intention_);
+    return intention_;
+  }
+
+  /// Recognises one window's raw feature vector (HeadingFeatures layout). No allocation.
+  void recognise(const double* raw, Intention& out) {
+    const RecogniserModel& M = *model_;
+    out = Intention{};
+    for (int d = 0; d < M.space.in_dims; ++d)
+      if (!std::isfinite(raw[d])) return;  // DM: nothing can be matched
+    M.space.standardise(raw, z_.data());
+    M.space.project(z_.data(), y_.data());
+    const int k = std::min(M.config.k, 64);
+    const int found = search_.knn(y_.data(), k, 0, M.size(), idx_.data(), dst_.data());
+    if (found == 0) return;
+    std::fill(votes_.begin(), votes_.end(), 0.0);
+    for (int a = 0; a < found; ++a) votes_[static_cast<std::size_t>(M.label[idx_[a]])] += M.vote_weight[M.label[idx_[a]]];
+    int motion = 0;
+    for (int c = 1; c < M.motion_count(); ++c)
+      if (votes_[c] > votes_[motion] || (votes_[c] == votes_[motion] && first_of(c, found) < first_of(motion, found)))
+        motion = c;
+    // per-part distances to the motion's nearest windows
+    const int kc = search_.knn(y_.data(), M.config.part_candidates, M.class_begin[motion], M.class_end[motion],
+                               idx_.data(), dst_.data());
+    if (kc == 0) return;
+    BodyPartMask out_parts = 0;
+    int out_count = 0;
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int a = 0; a < kc; ++a) {
+        double s = 0;
+        const float* col = M.Z.col(idx_[a]).data();
+        for (int d : M.part_dims[p]) {
+          const double t = double(z_[d]) - col[d];
+          s += t * t;
+        }
+        best = std::min(best, s);
+      }
+      part_distance_[p] = best;
+      if (best > M.threshold(motion, p)) {
+        out_parts |= BodyPartMask(1u << p);
+        ++out_count;
+      }
+    }
+    out.motion = motion;
+    out.clip = M.clip[idx_[0]];
+    out.clip_time = M.time[idx_[0]];
+    out.distance = std::sqrt(static_cast<double>(dst_[0]));
+    if (out_count >= M.config.dm_out_parts) {
+      out.mode = Mode::DM;
+      out.motion = -1;
+      out.user_parts = kAllBodyParts;
+      out.g_u = (JointMask(1) << kTrackerJointCount) - 1;
+      out.g_mc = 0;
+      out.combination = 0;
+      return;
+    }
+    JointMask gu = 0;
+    for (int p = 0; p < kBodyPartCount; ++p)
+      if (out_parts & (1u << p)) gu |= body_part_joints(p);
+    out.g_u = gu;
+    out.g_mc = ((JointMask(1) << kTrackerJointCount) - 1) & ~gu;
+    out.user_parts = out_parts;
+    out.mode = out_parts ? Mode::HC : Mode::MC;
+    // Index in the body-part combination table: 0 = DM, then per motion the 63 non-empty
+    // subsets of clip-driven parts (nu * 2^6 - (nu - 1) entries; cf. paper Sect. 4.3).
+    const unsigned mc_parts = kAllBodyParts & ~out_parts;
+    out.combination = 1 + motion * 63 + static_cast<int>(mc_parts) - 1;
+  }
+
+  /// Per-part squared distances of the last recognised window (diagnostics).
+  const double* part_distances() const { return part_distance_; }
+
+ private:
+  int first_of(int c, int found) const {
+    for (int a = 0; a < found; ++a)
+      if (model_->label[idx_[a]] == c) return a;
+    return found;
+  }
+
+  std::shared_ptr<const RecogniserModel> model_;
+  FeatureWindow window_;
+  Search search_;
+  TrackerFrame frame_;
+  std::array<Eigen::Vector3d, kTrackerJointCount> last_good_;
+  std::array<bool, kTrackerJointCount> ever_good_;
+  std::vector<double> raw_;
+  std::vector<float> z_, y_;
+  std::vector<int> idx_;
+  std::vector<float> dst_;
+  std::vector<double> votes_;
+  double part_distance_[kBodyPartCount] = {};
+  Intention intention_;
+  long frame_counter_ = 0;
+};
+
+}  // namespace puppetry
