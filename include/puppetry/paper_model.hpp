@@ -1,0 +1,189 @@
+// puppetry — what the paper's searches share (Sect. 4.4, Eq. 3-5, Algorithm 1): the model (labels,
+// thresholds, CombinationTable), the per-query in-threshold test, the distance, and the result.
+#pragma once
+
+#include <puppetry/combination_table.hpp>
+#include <puppetry/intention.hpp>
+#include <puppetry/joint_labels.hpp>
+#include <puppetry/thresholds.hpp>
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace puppetry {
+
+/// What a search returns. index = CombinationTable index (0: DM). For a non-empty entry (i, S):
+/// d_p = (1/|S|) Σ_{k∈S} (p̌_k − p̄_{i,k})² (Eq. 3), d_v likewise (Eq. 4),
+/// distance = d_p/σp + d_v/σv; matched = |S|, active = |active(i)|. All distances 0 in DM.
+struct SearchResult {
+  int index = 0;
+  int motion = -1;
+  JointMask g_mc = 0;
+  JointMask g_u = 0;
+  int matched = 0;
+  int active = 0;
+  double d_p = 0.0;
+  double d_v = 0.0;
+  double distance = 0.0;
+};
+
+/// The model both paper searches read: per motion its active joints (compacted: the k-th active
+/// joint of motion i sits at slot offset(i) + k, in ascending joint order), the means and
+/// thresholds gathered in that order, the constrained masks, σp/σv, and the table.
+template <class S = float>
+class PaperModel {
+ public:
+  using Scalar = S;
+
+  /// From labels (validated) and thresholds computed over the same joints and motions.
+  PaperModel(const MotionLabels& labels, PaperThresholds<S> thresholds)
+      : PaperModel((labels.validate(), labels.active_masks()), labels.constrained_masks(), std::move(thresholds)) {
+    for (int k = 0; k < labels.joint_count() && k < 32; ++k) {
+      body_part_[static_cast<std::size_t>(k)] = -1;
+      for (int j = 0; j < kTrackerJointCount; ++j)
+        if (labels.joints[static_cast<std::size_t>(k)] == tracker_joint_name(j)) body_part_[static_cast<std::size_t>(k)] = body_part_of(j);
+    }
+    if (labels.joint_count() != thresholds_.joints)
+      throw Error(labels.source + ": labels have " + std::to_string(labels.joint_count()) + " joints, thresholds " + std::to_string(thresholds_.joints));
+  }
+
+  /// From raw masks (one per motion). Throws puppetry::Error on mismatched sizes or bad values.
+  PaperModel(std::vector<JointMask> active, std::vector<JointMask> constrained, PaperThresholds<S> thresholds)
+      : thresholds_(std::move(thresholds)), constrained_(std::move(constrained)) {
+    thresholds_.validate();
+    if (active.size() != static_cast<std::size_t>(thresholds_.motions) || constrained_.size() != active.size())
+      throw Error("PaperModel: " + std::to_string(active.size()) + " active and " + std::to_string(constrained_.size()) +
+                  " constrained masks for thresholds of " + std::to_string(thresholds_.motions) + " motions");
+    const int J = thresholds_.joints;
+    const JointMask all = J == 32 ? ~JointMask(0) : (JointMask(1) << J) - 1u;
+    for (std::size_t i = 0; i < active.size(); ++i)
+      if ((active[i] | constrained_[i]) & ~all)
+        throw Error("PaperModel: motion " + std::to_string(i) + " labels a joint beyond the " + std::to_string(J) + " joints");
+    table_ = CombinationTable(active);
+    for (int i = 0; i < motions(); ++i) {
+      slot_offset_.push_back(static_cast<int>(slot_joint_.size()));
+      for (int k = 0; k < J; ++k) {
+        if (!(active[static_cast<std::size_t>(i)] & (JointMask(1) << k))) continue;
+        const std::size_t x = thresholds_.at(i, k);
+        slot_joint_.push_back(k);
+        mean_p_.push_back(thresholds_.mean_p[x]);
+        mean_v_.push_back(thresholds_.mean_v[x]);
+        tau_p_.push_back(thresholds_.tau_p[x]);
+        tau_v_.push_back(thresholds_.tau_v[x]);
+      }
+    }
+    slot_offset_.push_back(static_cast<int>(slot_joint_.size()));
+    for (int k = 0; k < 32; ++k) body_part_[static_cast<std::size_t>(k)] = k < kTrackerJointCount ? body_part_of(k) : -1;
+  }
+
+  int motions() const { return thresholds_.motions; }
+  int joints() const { return thresholds_.joints; }
+  /// Query length: the PaperFeatures layout, J positions then J velocities.
+  int dimension() const { return 2 * thresholds_.joints; }
+  const CombinationTable& table() const { return table_; }
+  const PaperThresholds<S>& thresholds() const { return thresholds_; }
+  JointMask constrained(int motion) const { return constrained_[static_cast<std::size_t>(motion)]; }
+  /// Total active joints over all motions (number of slots).
+  int slots() const { return static_cast<int>(slot_joint_.size()); }
+  int slot_offset(int motion) const { return slot_offset_[static_cast<std::size_t>(motion)]; }
+  int max_active() const {
+    int m = 0;
+    for (int i = 0; i < motions(); ++i) m = std::max(m, slot_offset(i + 1) - slot_offset(i));
+    return m;
+  }
+  /// Body part of recogniser joint k (for Intention::user_parts), -1 when unknown.
+  int body_part(int k) const { return body_part_[static_cast<std::size_t>(k)]; }
+  void set_body_part(int k, int part) { body_part_.at(static_cast<std::size_t>(k)) = part; }
+
+  /// The per-query step both searches share (identical arithmetic, so they agree exactly).
+  /// For every motion i: e_p[slot], e_v[slot] = squared differences of its active joints (in slot
+  /// order), and in_rank[i] = the compacted mask (bit k = k-th active joint) of the joints with
+  /// |p̌ − p̄| <= τp and |v̌ − v̄| <= τv; 0 when motion i's constrained joints are not all in
+  /// `still` (the gate failed). A NaN feature is never within a threshold. No allocation.
+  void prepare(const S* q, JointMask still, S* e_p, S* e_v, std::uint32_t* in_rank) const {
+    const int J = joints();
+    for (int i = 0; i < motions(); ++i) {
+      const int b = slot_offset_[static_cast<std::size_t>(i)], e = slot_offset_[static_cast<std::size_t>(i) + 1];
+      std::uint32_t in = 0;
+      for (int s = b; s < e; ++s) {
+        const std::size_t x = static_cast<std::size_t>(s);
+        const int k = slot_joint_[x];
+        const S ap = q[k] - mean_p_[x], av = q[J + k] - mean_v_[x];
+        e_p[x] = ap * ap;
+        e_v[x] = av * av;
+        if (std::abs(ap) <= tau_p_[x] && std::abs(av) <= tau_v_[x]) in |= std::uint32_t(1) << (s - b);
+      }
+      const bool gate = (constrained_[static_cast<std::size_t>(i)] & ~still) == 0;
+      in_rank[i] = gate ? in : 0u;
+    }
+  }
+
+  /// d = (sp/n)/σp + (sv/n)/σv from the sums of squared differences over n joints (Eq. 3-4).
+  S combined(S sp, S sv, int n) const {
+    const S dp = sp / S(n);
+    const S dv = sv / S(n);
+    return dp / thresholds_.sigma_p + dv / thresholds_.sigma_v;
+  }
+
+  /// The result for table entry `index` given its sums (index 0: the DM result).
+  SearchResult result(int index, S sp, S sv) const {
+    SearchResult r;
+    if (index <= 0) return r;
+    const Combination& c = table_[index];
+    r.index = index;
+    r.motion = c.motion;
+    r.g_mc = c.g_mc;
+    r.g_u = c.g_u;
+    r.matched = popcount_u32(c.g_mc);
+    r.active = popcount_u32(table_.active(c.motion));
+    r.d_p = double(sp / S(r.matched));
+    r.d_v = double(sv / S(r.matched));
+    r.distance = double(combined(sp, sv, r.matched));
+    return r;
+  }
+
+  /// Fills an Intention from a result (Eq. 5): index 0 → DM (all body parts to the performer),
+  /// g_U empty → MC, else HC; user_parts = the body parts of g_U.
+  void fill(const SearchResult& r, Intention& out) const {
+    out.combination = r.index;
+    out.motion = r.motion;
+    out.g_mc = r.g_mc;
+    out.g_u = r.g_u;
+    out.distance = r.distance;
+    out.clip = -1;
+    out.clip_time = 0.0;
+    if (r.index == 0) {
+      out.mode = Mode::DM;
+      out.user_parts = kAllBodyParts;
+      return;
+    }
+    out.mode = r.g_u == 0 ? Mode::MC : Mode::HC;
+    BodyPartMask parts = 0;
+    for (int k = 0; k < 32; ++k)
+      if ((r.g_u & (JointMask(1) << k)) && body_part_[static_cast<std::size_t>(k)] >= 0)
+        parts = BodyPartMask(parts | (1u << body_part_[static_cast<std::size_t>(k)]));
+    out.user_parts = parts;
+  }
+
+  /// Throws puppetry::Error unless `size` equals dimension().
+  void check_dimension(int size) const {
+    if (size != dimension())
+      throw Error("paper search: query has " + std::to_string(size) + " features, the model expects " + std::to_string(dimension()) + " (2 × " +
+                  std::to_string(joints()) + " joints)");
+  }
+
+ private:
+  PaperThresholds<S> thresholds_;
+  std::vector<JointMask> constrained_;
+  CombinationTable table_;
+  std::vector<int> slot_offset_;  // motions()+1
+  std::vector<int> slot_joint_;
+  std::vector<S> mean_p_, mean_v_, tau_p_, tau_v_;
+  std::array<int, 32> body_part_{};
+};
+
+}  // namespace puppetry
