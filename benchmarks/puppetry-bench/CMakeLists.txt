@@ -7,7 +7,8 @@ add_executable(puppetry-bench
   bench_features.cpp
   bench_flann.cpp
   bench_update.cpp
-  bench_asf.cpp)
+  bench_asf.cpp
+  bench_recogniser.cpp)
 target_link_libraries(puppetry-bench PRIVATE puppetry::puppetry benchmark::benchmark)
 if(TARGET puppetry::flann)
   target_link_libraries(puppetry-bench PRIVATE puppetry::flann)

@@ -196,3 +196,93 @@ TEST_CASE("alloc: ExhaustiveSearch::run and MaskSearch::run allocate nothing", "
   }
 }
 #endif
+
+#if __has_include(<puppetry/recogniser.hpp>) && __has_include(<puppetry/motion_database.hpp>)
+#include <puppetry/motion_database.hpp>
+#include <puppetry/recogniser.hpp>
+
+namespace {
+
+/// Synthetic motion i (the 15 TrackerJoints swinging at a motion-specific rate), frame k.
+puppetry::TrackerFrame motion_frame(int motion, int k, double rate = 30.0) {
+  puppetry::TrackerFrame f = frame_at(k * (motion + 1), puppetry::kTrackerJointCount, rate * (motion + 1));
+  f.time = k / rate;
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("alloc: default Recogniser::push allocates nothing after construction", "[alloc]") {
+  using namespace puppetry;
+  RecogniserConfig cfg;
+  cfg.window_ms = 256.0;
+  const std::vector<std::string> motions = {"idle", "walk_forward", "run_forward"};
+  MotionDatabase<HeadingFeatures> db(motions, HeadingFeatures(cfg.parts), 30.0);
+  for (int i = 0; i < 3; ++i)
+    for (int s = 0; s < 2; ++s) {
+      std::vector<TrackerFrame> frames;
+      for (int k = 0; k < 120; ++k) frames.push_back(motion_frame(i, k + 17 * s));
+      db.add_frames("m" + std::to_string(i) + "_" + std::to_string(s), "s" + std::to_string(s), i, frames);
+    }
+  db.build_windows(FeatureWindow::frames_for(cfg.window_ms, 30.0));
+  std::vector<int> train(db.windows.size());
+  for (std::size_t w = 0; w < train.size(); ++w) train[w] = static_cast<int>(w);
+  auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, train, cfg));
+  Recogniser<BruteForceSearch> rec(model);
+  int k = 0;
+  for (; k < rec.window_frames() + 2; ++k) rec.push(motion_frame(1, k));  // fill + warm-up
+  int not_dm = 0;
+  const long long n = allocations_during([&] {
+    for (int e = 0; e < 300; ++e, ++k) {
+      TrackerFrame f = motion_frame((k / 100) % 3, k);
+      if (e % 50 == 7) f.confidence[kLeftHand] = 0.0f;  // an untracked joint holds its last position
+      not_dm += rec.push(f).mode != Mode::DM;
+    }
+  });
+  CHECK(n == 0);
+  CHECK(not_dm > 0);
+}
+#endif
+
+#if __has_include(<puppetry/paper_recogniser.hpp>)
+#include <puppetry/paper_recogniser.hpp>
+
+TEST_CASE("alloc: PaperRecogniser::recognise (features + gate + search) allocates nothing", "[alloc]") {
+  using namespace puppetry;
+  const MotionLabels labels = MotionLabels::paper();
+  std::vector<std::vector<FeatureWindow>> windows(static_cast<std::size_t>(labels.size()));
+  for (int i = 0; i < labels.size(); ++i)
+    for (int s = 0; s < 20; ++s) {
+      FeatureWindow w(8);
+      for (int k = 0; k < 8; ++k) w.push(frame_at(k + 3 * s + i, kTrackerJointCount, 30.0 * (1.0 + 0.1 * i)));
+      windows[static_cast<std::size_t>(i)].push_back(w);
+    }
+  for (bool mask : {true, false}) {
+    FeatureWindow live(8);
+    for (int k = 0; k < 8; ++k) live.push(frame_at(k));
+    Intention out;
+    long long n = 0;
+    if (mask) {
+      auto rec = PaperRecogniser<float, MaskSearch<float>>::from_windows(labels, PaperFeatures<float>(), windows);
+      rec.recognise(live, out);
+      n = allocations_during([&] {
+        for (int k = 8; k < 300; ++k) {
+          live.push(frame_at(k));
+          rec.recognise(live, out);
+        }
+      });
+    } else {
+      auto rec = PaperRecogniser<float, ExhaustiveSearch<float>>::from_windows(labels, PaperFeatures<float>(), windows);
+      rec.recognise(live, out);
+      n = allocations_during([&] {
+        for (int k = 8; k < 300; ++k) {
+          live.push(frame_at(k));
+          rec.recognise(live, out);
+        }
+      });
+    }
+    INFO((mask ? "MaskSearch" : "ExhaustiveSearch"));
+    CHECK(n == 0);
+  }
+}
+#endif

@@ -1,0 +1,85 @@
+// puppetry-bench — a trained default recogniser (DESIGN.md item 6) for the per-frame cases: on
+// the real CMU clips (../shared/data/cmu via the ASF loader) when present, else on synthetic
+// in-place motions (one per paper motion), and the tracker frames to replay through it.
+#pragma once
+
+#include "bench_data.hpp"
+#include "synthetic_frames.hpp"
+
+#include <puppetry/recogniser.hpp>
+
+#if __has_include(<adapters/asf/clip_index.hpp>)
+#include <adapters/asf/clip_index.hpp>
+#define PUPPETRY_BENCH_HAVE_ASF 1
+#endif
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace puppetry_bench {
+
+inline std::vector<std::string> paper_motion_names() {
+  return {"idle", "walk_forward", "walk_right", "walk_left", "run_forward", "run_right", "run_left", "jump_low", "jump_high"};
+}
+
+struct TrainedRecogniser {
+  std::shared_ptr<const puppetry::RecogniserModel> model;
+  std::vector<puppetry::TrackerFrame> replay;  ///< frames to push (a whole database clip)
+  std::string source;                          ///< "CMU (47 clips)" or "synthetic"
+};
+
+/// Synthetic motion i: frame k, the 15 TrackerJoints swinging at a motion-specific rate.
+inline puppetry::TrackerFrame synthetic_motion_frame(int motion, int k, double rate) {
+  puppetry::TrackerFrame f = synthetic_frame(k * (motion + 1), puppetry::kTrackerJointCount, rate * (motion + 1));
+  f.time = k / rate;
+  return f;
+}
+
+inline const TrainedRecogniser& trained_recogniser() {
+  static const TrainedRecogniser r = [] {
+    using namespace puppetry;
+    TrainedRecogniser t;
+    RecogniserConfig cfg;  // the defaults (512 ms, PCA 16, k 9)
+    const double rate = 30.0;
+    MotionDatabase<HeadingFeatures> db(paper_motion_names(), HeadingFeatures(cfg.parts), rate);
+    bool loaded = false;
+#if PUPPETRY_BENCH_HAVE_ASF
+    if (!cmu_dir().empty()) {
+      const auto rows = asf::read_clip_index((cmu_dir() / "INDEX.tsv").string());
+      asf::ClipLoader loader;
+      for (const auto& row : rows) {
+        const Clip c = loader.load(row);
+        std::vector<LabelSegment> segs;
+        for (const auto& s : row.segments) segs.push_back({s.cls, s.first, s.last});
+        db.add_clip(c, row.subject, row.cls, segs);
+      }
+      t.source = "CMU (" + std::to_string(rows.size()) + " clips)";
+      loaded = !rows.empty();
+    }
+#endif
+    if (!loaded) {
+      for (int i = 0; i < static_cast<int>(db.motions.size()); ++i)
+        for (int s = 0; s < 2; ++s) {
+          std::vector<TrackerFrame> frames;
+          for (int k = 0; k < 300; ++k) frames.push_back(synthetic_motion_frame(i, k + 37 * s, rate));
+          db.add_frames("synthetic_" + std::to_string(i) + "_" + std::to_string(s), "s" + std::to_string(s), i, frames);
+        }
+      t.source = "synthetic (9 motions x 2 clips x 300 frames)";
+    }
+    db.build_windows(FeatureWindow::frames_for(cfg.window_ms, rate));
+    std::vector<int> train(db.windows.size());
+    for (std::size_t w = 0; w < train.size(); ++w) train[w] = static_cast<int>(w);
+    t.model = std::make_shared<const RecogniserModel>(train_recogniser(db, train, cfg));
+    // Replay: the longest clip, looped by the caller.
+    std::size_t best = 0;
+    for (std::size_t c = 0; c < db.clips.size(); ++c)
+      if (db.clips[c].frames.size() > db.clips[best].frames.size()) best = c;
+    t.replay = db.clips[best].frames;
+    return t;
+  }();
+  return r;
+}
+
+}  // namespace puppetry_bench
