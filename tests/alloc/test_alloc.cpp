@@ -286,3 +286,85 @@ TEST_CASE("alloc: PaperRecogniser::recognise (features + gate + search) allocate
   }
 }
 #endif
+
+#if __has_include(<puppetry/knn_search.hpp>)
+#include <puppetry/knn_search.hpp>
+
+namespace {
+std::vector<float> clustered_rows(int n, int dim, std::mt19937& rng) {
+  std::normal_distribution<float> unit(0.0f, 1.0f), spread(0.0f, 0.15f);
+  std::vector<float> centres(8 * static_cast<std::size_t>(dim)), rows(static_cast<std::size_t>(n) * dim);
+  for (float& c : centres) c = unit(rng);
+  for (int i = 0; i < n; ++i) {
+    const std::size_t c = rng() % 8;
+    for (int j = 0; j < dim; ++j) rows[static_cast<std::size_t>(i) * dim + j] = centres[c * dim + j] + spread(rng);
+  }
+  return rows;
+}
+}  // namespace
+
+TEST_CASE("alloc: BruteForceKnn::knn allocates nothing", "[alloc]") {
+  std::mt19937 rng(5);
+  const int n = 2000, dim = 16;
+  const std::vector<float> rows = clustered_rows(n, dim, rng), queries = clustered_rows(64, dim, rng);
+  puppetry::BruteForceKnn<float> brute(rows.data(), n, dim);
+  int idx[9];
+  float dist[9];
+  brute.knn(queries.data(), 9, idx, dist);
+  int found = 0;
+  const long long a = allocations_during([&] {
+    for (int q = 0; q < 640; ++q) {
+      found += brute.knn(queries.data() + (q % 64) * dim, 9, idx, dist);
+      found += brute.knn(queries.data() + (q % 64) * dim, 5, 100, 900, idx, dist);  // a row range (one motion)
+    }
+  });
+  CHECK(a == 0);
+  CHECK(found == 640 * 14);
+}
+
+#if defined(PUPPETRY_TEST_HAVE_FLANN) && __has_include(<puppetry/flann_search.hpp>)
+#include <puppetry/flann_search.hpp>
+
+TEST_CASE("alloc: FlannSearch kNN queries allocate nothing (exact kd-tree, linear)", "[alloc]") {
+  std::mt19937 rng(6);
+  const int n = 2000, dim = 16;
+  const std::vector<float> rows = clustered_rows(n, dim, rng), queries = clustered_rows(64, dim, rng);
+  puppetry::FlannOptions exact_tree;
+  exact_tree.kind = puppetry::FlannIndexKind::kKdTree;  // 1 tree, checks -1: FLANN's exact, allocation-free path
+  for (const auto& [name, options] : {std::pair<const char*, puppetry::FlannOptions>{"kd-tree exact (1 tree, checks -1)", exact_tree},
+                                      std::pair<const char*, puppetry::FlannOptions>{"linear", puppetry::FlannOptions::exact_linear()}}) {
+    puppetry::FlannSearch<float> flann(rows.data(), n, dim, {}, options, {0, 1000, n});
+    int idx[9];
+    float dist[9];
+    flann.knn(queries.data(), 9, idx, dist);
+    int found = 0;
+    const long long a = allocations_during([&] {
+      for (int q = 0; q < 640; ++q) {
+        found += flann.knn(queries.data() + (q % 64) * dim, 9, idx, dist);
+        found += flann.knn(queries.data() + (q % 64) * dim, 5, 1000, n, idx, dist);  // one partition
+      }
+    });
+    INFO(name);
+    CHECK(a == 0);
+    CHECK(found == 640 * 14);
+  }
+}
+
+TEST_CASE("alloc: FlannSearch single kd-tree allocates only FLANN's own per-query vector", "[alloc]") {
+  // FLANN 1.9.2's KDTreeSingleIndex::findNeighbors builds a std::vector<float>(dim) per query
+  // (documented in flann_search.hpp); this pins that count so any further allocation is caught.
+  std::mt19937 rng(7);
+  const int n = 2000, dim = 16;
+  const std::vector<float> rows = clustered_rows(n, dim, rng), queries = clustered_rows(64, dim, rng);
+  puppetry::FlannSearch<float> flann(rows.data(), n, dim, {}, puppetry::FlannOptions::exact());
+  int idx[9];
+  float dist[9];
+  flann.knn(queries.data(), 9, idx, dist);
+  const long long a = allocations_during([&] {
+    for (int q = 0; q < 640; ++q) flann.knn(queries.data() + (q % 64) * dim, 9, idx, dist);
+  });
+  WARN("FlannSearch kKdTreeSingle: " << a << " allocations in 640 queries (FLANN's own; use kKdTree exact or kLinear for zero)");
+  CHECK(a <= 640);
+}
+#endif
+#endif
