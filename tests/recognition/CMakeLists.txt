@@ -1,3 +1,7 @@
 set(_rec_sources test_feature_window.cpp test_search_property.cpp test_labels_table.cpp)
 set(_rec_libs puppetry::json)
+if(TARGET puppetry::flann)
+  list(APPEND _rec_sources test_flann.cpp)
+  list(APPEND _rec_libs puppetry::flann)
+endif()
 puppetry_add_test(NAME test_recognition SOURCES ${_rec_sources} LIBS ${_rec_libs})
