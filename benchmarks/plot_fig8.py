@@ -124,12 +124,8 @@ def svg_plot(results, machine, path):
     ys = [r["time_us"] for _, _, _, pts in lines for _, r in pts] + [t for _, t in paper]
     if not xs:
         xs, ys = [32, 2 ** 20], [0.01, 1e5]
-    x0, x1 = math.floor(math.log10(min(xs))), math.ceil(math.log10(max(xs)))
-    y0, y1 = math.floor(math.log10(min(ys))), math.ceil(math.log10(max(ys)))
-    if x1 == x0:
-        x1 += 1
-    if y1 == y0:
-        y1 += 1
+    x0, x1 = math.log10(min(xs)) - 0.15, math.log10(max(xs)) + 0.15
+    y0, y1 = math.floor(math.log10(min(ys)) - 0.1), math.ceil(math.log10(max(ys)) + 0.1)
 
     def X(n):
         return L + (math.log10(n) - x0) / (x1 - x0) * pw
@@ -146,7 +142,7 @@ def svg_plot(results, machine, path):
     o.append('<text x="%d" y="38" fill="#555">puppetry-bench, median CPU time per query, one core: %s</text>'
              % (L, esc(machine)))
     # grid and ticks
-    for e in range(x0, x1 + 1):
+    for e in range(math.ceil(x0), math.floor(x1) + 1):
         x = X(10 ** e)
         o.append('<line x1="%.1f" y1="%d" x2="%.1f" y2="%d" stroke="#ddd"/>' % (x, T, x, T + ph))
         o.append('<text x="%.1f" y="%d" text-anchor="middle">10<tspan dy="-6" font-size="9">%d</tspan></text>'
@@ -157,7 +153,7 @@ def svg_plot(results, machine, path):
         o.append('<text x="%d" y="%.1f" text-anchor="end">%s</text>' % (L - 6, y + 4, tick_label(e)))
     for k in (5, 10, 15, 20):
         n = 2 ** k
-        if 10 ** x0 <= n <= 10 ** x1:
+        if x0 <= math.log10(n) <= x1:
             o.append('<text x="%.1f" y="%d" text-anchor="middle" fill="#888" font-size="10">2<tspan dy="-5" '
                      'font-size="8">%d</tspan></text>' % (X(n), T + ph + 32, k))
     o.append('<rect x="%d" y="%d" width="%d" height="%d" fill="none" stroke="#333"/>' % (L, T, pw, ph))
@@ -175,11 +171,17 @@ def svg_plot(results, machine, path):
     for fam, label, color, pts in lines:
         if not pts:
             continue
+        sweep = [(n, r) for n, r in pts if n & (n - 1) == 0]
+        other = [(n, r) for n, r in pts if n & (n - 1) != 0]
         o.append('<polyline fill="none" stroke="%s" stroke-width="2" points="%s"/>'
-                 % (color, " ".join("%.1f,%.1f" % (X(n), Y(r["time_us"])) for n, r in pts)))
-        for n, r in pts:
+                 % (color, " ".join("%.1f,%.1f" % (X(n), Y(r["time_us"])) for n, r in sweep)))
+        for n, r in sweep:
             o.append('<circle cx="%.1f" cy="%.1f" r="3" fill="%s"><title>%s/%d: %s us</title></circle>'
                      % (X(n), Y(r["time_us"]), color, fam, n, fmt_us(r["time_us"])))
+        for n, r in other:
+            o.append('<rect x="%.1f" y="%.1f" width="8" height="8" fill="white" stroke="%s" stroke-width="2">'
+                     '<title>%s/%d (%s): %s us</title></rect>'
+                     % (X(n) - 4, Y(r["time_us"]) - 4, color, fam, n, esc(r["label"]), fmt_us(r["time_us"])))
         o.append('<line x1="%d" y1="%d" x2="%d" y2="%d" stroke="%s" stroke-width="2"/>' % (L + pw + 12, ly, L + pw + 36, ly, color))
         o.append('<text x="%d" y="%d">%s</text>' % (L + pw + 42, ly + 4, esc(label)))
         ly += 20
@@ -190,10 +192,16 @@ def svg_plot(results, machine, path):
                  '<title>paper: %d combinations, %.0f ms per frame</title></path>' % (x, y - 6, n, t / 1e3))
         o.append('<text x="%.1f" y="%.1f" font-size="10" fill="#b35900">%d fps</text>'
                  % (x + 8, y - 6, round(1e6 / t)))
+    o.append('<circle cx="%d" cy="%d" r="3" fill="#555"/>' % (L + pw + 24, ly))
+    o.append('<text x="%d" y="%d">1 motion, 5..20 joints</text>' % (L + pw + 42, ly + 4))
+    ly += 20
+    o.append('<rect x="%d" y="%d" width="8" height="8" fill="white" stroke="#555" stroke-width="2"/>' % (L + pw + 20, ly - 4))
+    o.append('<text x="%d" y="%d">paper\u2019s 9 motions (472)</text>' % (L + pw + 42, ly + 4))
+    ly += 24
     o.append('<path d="M%d,%d l6,6 l-6,6 l-6,-6 z" fill="#ff7f0e" stroke="#333" stroke-width="0.5"/>' % (L + pw + 24, ly - 6))
     o.append('<text x="%d" y="%d">paper, 1/fps</text>' % (L + pw + 42, ly + 4))
-    for i, s in enumerate(["(whole-frame time of", "the paper's application on", "a 2017 Intel i7: 104, 22",
-                           "and 9 fps; not a search", "time alone)"]):
+    for i, s in enumerate(["(whole-frame time of the", "paper's application on a", "2017 Intel i7: 104, 22 and",
+                           "9 fps at 472, 8192 and", "16384 combinations; not", "a search time alone)"]):
         o.append('<text x="%d" y="%d" font-size="10" fill="#555">%s</text>' % (L + pw + 42, ly + 20 + 13 * i, s))
     o.append('</svg>')
     with open(path, "w") as f:
