@@ -355,6 +355,9 @@ class Retargeter {
   /// Height of performer foot (kLeftFoot / kRightFoot) above its calibrated height, in character
   /// metres (> 0: lifted; both feet lifted: the performer jumps).
   double foot_lift(int foot) const { return cal_.scale * (q_[foot].y() - cal_.foot_height); }
+  /// Performer body frame (pelvis or chest) in calibrated space, and the character's at rest.
+  const Eigen::Quaterniond& body_frame(Anchor a) const { return F_[static_cast<int>(a)]; }
+  const Eigen::Quaterniond& rest_body_frame(Anchor a) const { return C_[static_cast<int>(a)]; }
   /// Whether tracker joint j was tracked in the last update.
   bool joint_tracked(int j) const { return tracked_[j]; }
   /// Performer heading in calibrated space (radians about +Y, 0 = facing the calibration forward).
