@@ -29,5 +29,12 @@ bench:
 	$(MAKE) build
 	scripts/run-bench.sh $(BUILD)
 
+# Fuzzing (issue 7): builds the libFuzzer targets with clang in build-fuzz and runs each for
+# FUZZ_SECONDS seconds (default 60), one after the other; see fuzz/run-fuzz.sh.
+FUZZ_SECONDS ?= 60
+fuzz:
+	scripts/install-deps.sh fuzz
+	BUILD=build-fuzz FUZZ_SECONDS=$(FUZZ_SECONDS) fuzz/run-fuzz.sh
+
 clean:
 	rm -rf $(BUILD)

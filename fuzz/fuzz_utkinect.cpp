@@ -1,0 +1,7 @@
+// libFuzzer target for the utkinect parser; see targets.hpp for what is checked.
+#include "targets.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  puppetry_fuzz::run_utkinect(data, size);
+  return 0;
+}
