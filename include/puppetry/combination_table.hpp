@@ -56,6 +56,28 @@ inline int popcount_u32(std::uint32_t x) {
 #endif
 }
 
+/// Index of the lowest set bit (x != 0).
+inline int ctz_u32(std::uint32_t x) {
+#if defined(__GNUC__) || defined(__clang__)
+  return __builtin_ctz(x);
+#else
+  int n = 0;
+  for (; !(x & 1u); x >>= 1) ++n;
+  return n;
+#endif
+}
+
+/// Index of the highest set bit (x != 0).
+inline int highest_bit_u32(std::uint32_t x) {
+#if defined(__GNUC__) || defined(__clang__)
+  return 31 - __builtin_clz(x);
+#else
+  int n = -1;
+  for (; x; x >>= 1) ++n;
+  return n;
+#endif
+}
+
 /// One table entry: the motion, the joints the clip explains (g_MC = S) and the active joints the
 /// performer drives (g_U = active(motion) \ S). Entry 0 is {-1, 0, 0}: direct manipulation.
 struct Combination {

@@ -9,16 +9,18 @@
 
 namespace puppetry {
 
-/// Walks every entry (i, S) of the table, in index order, and keeps the best valid one:
+/// Walks every entry (i, S) of the table and keeps the best valid one:
 ///   valid(i, S)  ⇔  motion i's constrained gate passes and every joint of S is within both of
 ///                   its thresholds (|p̌−p̄| <= τp and |v̌−v̄| <= τv);
 ///   better       ⇔  larger |S|/|active(i)| (compared exactly as |S|·|A'| > |S'|·|A|), then
-///                   smaller d = d_p/σp + d_v/σv; on equal ratio and equal d the earlier
-///                   (lower) table index stays.
-/// No valid entry → index 0 (DM). The d_p and d_v sums of every entry are computed (subset
-/// sums by rank: sum[r] = sum[r without its lowest bit] + e[lowest bit], i.e. the joints of S
-/// added from the highest to the lowest, exactly as MaskSearch adds them), so the cost grows with
-/// the table as in the paper; the scratch for one motion's 2^|active| sums is allocated at
+///                   smaller d = d_p/σp + d_v/σv; on equal ratio and equal d the lower table
+///                   index (motions are visited in ascending order; within a motion only one
+///                   entry, its largest valid S, can reach the motion's best ratio).
+/// No valid entry → index 0 (DM). Per motion, pass 1 computes the d_p and d_v sums of every
+/// entry (subset sums by rank: sum[r] = sum[r without its lowest bit] + e[lowest bit], i.e. the
+/// joints of S added from the highest to the lowest, exactly as MaskSearch adds them); pass 2
+/// tests every entry's validity and ratio, highest rank first. So the cost grows with the table
+/// as in the paper (Fig. 8); the scratch for one motion's 2^|active| sums is allocated at
 /// construction. run() does not allocate; one object per thread (it owns scratch).
 template <class S = float>
 class ExhaustiveSearch {
@@ -56,25 +58,28 @@ class ExhaustiveSearch {
       const std::uint32_t in = in_[static_cast<std::size_t>(i)];
       const std::uint32_t count = (std::uint32_t(1) << a) - 1u;
       const int base = table.offset(i) - 1;
+      // Pass 1: the d_p / d_v sums of every subset, by rank.
       for (std::uint32_t r = 1; r <= count; ++r) {
         const std::uint32_t rest = r & (r - 1u);
-        const int low = __builtin_ctz(r);
-        const S p = sp[rest] + ep[low];
-        const S v = sv[rest] + ev[low];
-        sp[r] = p;
-        sv[r] = v;
+        const int low = ctz_u32(r);
+        sp[r] = sp[rest] + ep[low];
+        sv[r] = sv[rest] + ev[low];
+      }
+      // Pass 2: every entry, highest rank first (a motion's largest valid S comes before its
+      // subsets, which then fail the cheap ratio test instead of computing d).
+      for (std::uint32_t r = count; r >= 1; --r) {
         if (r & ~in) continue;  // a joint of S out of threshold, or the gate failed
         const int n = popcount_u32(r);
         const long lhs = long(n) * best_a, rhs = long(best_n) * a;
         if (lhs < rhs) continue;
-        const S d = m.combined(p, v, n);
+        const S d = m.combined(sp[r], sv[r], n);
         if (lhs > rhs || d < best_d) {
           best = base + static_cast<int>(r);
           best_n = n;
           best_a = a;
           best_d = d;
-          best_sp = p;
-          best_sv = v;
+          best_sp = sp[r];
+          best_sv = sv[r];
         }
       }
     }

@@ -48,7 +48,7 @@ class MaskSearch {
       const S* const ev = e_v_.data() + m.slot_offset(i);
       S p = S(0), v = S(0);
       for (std::uint32_t rest = in; rest;) {  // highest joint first, like the subset sums
-        const int hi = 31 - __builtin_clz(rest);
+        const int hi = highest_bit_u32(rest);
         p = p + ep[hi];
         v = v + ev[hi];
         rest &= ~(std::uint32_t(1) << hi);
