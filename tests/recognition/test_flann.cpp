@@ -3,31 +3,13 @@
 #include <puppetry/flann_search.hpp>
 #include <puppetry/knn_search.hpp>
 
+#include "alloc_counter.hpp"
+
 #include <catch2/catch.hpp>
 
-#include <atomic>
 #include <chrono>
-#include <cstdlib>
-#include <new>
 #include <random>
 #include <set>
-
-// Counting global operator new (this test binary only): allocations while g_count is on. GCC 12
-// flags free() in a replaced operator delete as mismatched (a false positive for replacements).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-std::atomic<bool> g_count{false};
-std::atomic<long> g_allocs{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  if (g_count.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace puppetry;
 
@@ -153,14 +135,7 @@ TEST_CASE("kNN engines: allocation per query, NaN queries, errors", "[recognitio
   const auto v = query(rng, d, 1);
   int idx[5];
   float dist[5];
-  auto allocs = [&](auto&& f) {
-    f();  // warm up
-    g_allocs = 0;
-    g_count = true;
-    for (int r = 0; r < 100; ++r) f();
-    g_count = false;
-    return double(g_allocs.load()) / 100.0;
-  };
+  auto allocs = [](auto&& f) { return puppetry_rec_test::allocations_per_call(f); };
   const double a_bf = allocs([&] { bf.knn(v.data(), 5, idx, dist); });
   const double a_single = allocs([&] { single.knn(v.data(), 5, idx, dist); });
   const double a_kd1 = allocs([&] { kd1.knn(v.data(), 5, idx, dist); });
