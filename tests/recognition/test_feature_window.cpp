@@ -165,3 +165,22 @@ TEST_CASE("PaperFeatures: configurable joint list (31-joint frames)", "[recognit
   CHECK_THROWS_AS(PaperFeatures<float>(std::vector<int>{1, 1}, 0), Error);
   CHECK_THROWS_AS(PaperFeatures<float>(std::vector<int>{40}, 0), Error);
 }
+
+TEST_CASE("FeatureLayout: per-joint squared distances from any feature set", "[recognition][features]") {
+  PaperFeatures<float> pf;
+  const FeatureLayout l = layout_of(pf);
+  CHECK(l.joints() == (1u << 15) - 1u);
+  std::vector<float> a(30, 0.0f), b(30, 0.0f), per(15);
+  a[kRightHand] = 0.3f;       // position of the right hand
+  a[15 + kRightHand] = 0.4f;  // its velocity
+  a[15 + kHead] = 1.0f;
+  per_joint_squared_distances(l, a.data(), b.data(), per.data());
+  CHECK(per[kRightHand] == Approx(0.25f));
+  CHECK(per[kHead] == Approx(1.0f));
+  CHECK(per[kLeftFoot] == 0.0f);
+  // Per body part: sum over the part's joints.
+  float arm = 0;
+  for (int k = 0; k < 15; ++k)
+    if (body_part_of(pf.frame_joint(k)) == kBodyRightArm) arm += per[k];
+  CHECK(arm == Approx(0.25f));
+}
