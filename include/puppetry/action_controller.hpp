@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -47,6 +48,7 @@ class ActionController {
   void apply(Pose& pose, const Eigen::Vector3d& prev_root, double time, EventBuffer& events) {
     stoop_ = 0.0;
     hip_drop_ = 0.0;
+    spine_bend_ = 0.0;
     if (E) {
       // Walls: the root may not cross (slide along / stop).
       const Eigen::Vector2d to = E->constrain_move({prev_root.x(), prev_root.z()}, {pose.root.x(), pose.root.z()});
@@ -63,6 +65,8 @@ class ActionController {
   /// How far the head had to go down this frame, and how much of it the hips took.
   double stoop_amount() const { return stoop_; }
   double hip_drop() const { return hip_drop_; }
+  /// Forward bend of the spine (radians, summed over the spine joints) when the hips were not enough.
+  double spine_bend() const { return spine_bend_; }
 
  private:
   void stoop(Pose& pose) {
@@ -75,13 +79,24 @@ class ActionController {
     const double drop = std::min(need, E->options.max_hip_drop);
     hip_drop_ = drop;
     pose.root.y() -= drop;
-    // What the hips cannot take, the spine takes by bending forward: head drop L (1 - cos a).
-    const double rest = need - drop;
-    if (rest > 1e-6 && !rig_.spine.empty()) {
-      const double L = std::max(1e-3, (head_top - pos_[rig_.spine.front()]).norm());
-      const double a = std::acos(std::clamp(1.0 - rest / L, -1.0, 1.0)) * 1.08;  // a little margin for the chain's curve
-      const Eigen::Quaterniond bend(Eigen::AngleAxisd(a / rig_.spine.size(), Eigen::Vector3d::UnitX()));
-      for (int j : rig_.spine) pose.local[j] = (bend * pose.local[j]).normalized();
+    // What the hips cannot take, the spine takes by bending forward, spread evenly over the
+    // spine joints: Newton steps on the bend angle a, d(head height)/da ~ -(head's lever arm).
+    if (need - drop > 1e-6 && !rig_.spine.empty()) {
+      const int ns = std::min<int>(static_cast<int>(rig_.spine.size()), kMaxSpine);
+      for (int k = 0; k < ns; ++k) spine_base_[k] = pose.local[rig_.spine[k]];
+      const Eigen::Vector3d fwd = pose.local[0] * Eigen::Vector3d::UnitZ();
+      double a = 0.0;
+      for (int it = 0; it < 8; ++it) {
+        forward_kinematics(skel_, pose, pos_.data(), rot_.data());
+        const Eigen::Vector3d top = tip_position(skel_, rig_.head, pos_.data(), rot_.data());
+        const double rest = E->stoop_needed(top);
+        if (rest <= 1e-5 || a >= kMaxBend) break;
+        const double lever = std::max(0.15, (top - pos_[rig_.spine.front()]).dot(fwd));
+        a = std::min(kMaxBend, a + rest / lever * 1.05);
+        const Eigen::Quaterniond bend(Eigen::AngleAxisd(a / ns, Eigen::Vector3d::UnitX()));
+        for (int k = 0; k < ns; ++k) pose.local[rig_.spine[k]] = (bend * spine_base_[k]).normalized();
+      }
+      spine_bend_ = a;
     }
     forward_kinematics(skel_, pose, pos_.data(), rot_.data());
     const Eigen::Vector3d fwd = pose.local[0] * Eigen::Vector3d::UnitZ();
@@ -95,7 +110,10 @@ class ActionController {
   CharacterRig rig_;
   std::vector<Eigen::Vector3d> pos_;
   std::vector<Eigen::Quaterniond> rot_;
-  double stoop_ = 0.0, hip_drop_ = 0.0;
+  static constexpr int kMaxSpine = 8;
+  static constexpr double kMaxBend = 1.4;
+  std::array<Eigen::Quaterniond, kMaxSpine> spine_base_;
+  double stoop_ = 0.0, hip_drop_ = 0.0, spine_bend_ = 0.0;
 };
 
 }  // namespace puppetry

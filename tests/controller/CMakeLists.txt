@@ -2,4 +2,7 @@ puppetry_add_test(NAME test_controller SOURCES
   test_two_bone_ik.cpp
   test_retarget.cpp
   test_clip_player.cpp
-  test_composer.cpp)
+  test_composer.cpp
+  test_environment.cpp
+  test_objects.cpp
+  test_alloc.cpp)
