@@ -1,4 +1,5 @@
 // Tests: FeatureWindow ring buffer and PaperFeatures (paper Sect. 4.1, Eq. 1-2).
+#include <puppetry/body_parts.hpp>
 #include <puppetry/feature_window.hpp>
 #include <puppetry/features.hpp>
 
