@@ -1,0 +1,58 @@
+# File formats: ASF/AMC, clip index, BVH (examples/adapters/{asf,bvh}), on hand-written inputs,
+# a malformed-input table and the real CMU clips (skipped when ../shared/data is absent).
+puppetry_add_test(NAME test_io SOURCES
+  test_asf.cpp test_bvh.cpp test_clip_index.cpp test_malformed.cpp test_real_data.cpp
+  test_blender.cpp)
+
+# Each adapter header compiles on its own (one TU per header, an OBJECT library).
+set(_io_adapter_headers common/text.hpp asf/asf.hpp asf/clip_index.hpp bvh/bvh.hpp)
+set(_io_header_tus)
+foreach(_h ${_io_adapter_headers})
+  string(MAKE_C_IDENTIFIER "${_h}" _id)
+  set(_tu ${CMAKE_CURRENT_BINARY_DIR}/adapter_header_${_id}.cpp)
+  file(CONFIGURE OUTPUT ${_tu} CONTENT "#include <adapters/${_h}>\n#include <adapters/${_h}>\n")
+  list(APPEND _io_header_tus ${_tu})
+endforeach()
+add_library(test_io_adapter_headers OBJECT ${_io_header_tus})
+target_link_libraries(test_io_adapter_headers PRIVATE puppetry::puppetry)
+target_include_directories(test_io_adapter_headers PRIVATE ${PUPPETRY_SOURCE_DIR}/examples)
+if(NOT MSVC)
+  target_compile_options(test_io_adapter_headers PRIVATE -Wall -Wextra)
+endif()
+add_dependencies(test_io test_io_adapter_headers)
+
+# puppetry-inspect, run through ctest: good input (exit 0, expected lines) and bad input (exit 1,
+# the error with file:line), never a crash.
+if(TARGET puppetry-inspect)
+  set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_inspect.cmake)
+  set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/malformed)
+  set(_out ${CMAKE_CURRENT_BINARY_DIR}/inspect_out)
+  function(puppetry_inspect_test name expect_rc expect_regex)
+    add_test(NAME puppetry_inspect_${name}
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:puppetry-inspect> "-DARGS=${ARGN}"
+              -DEXPECT_RC=${expect_rc} "-DEXPECT=${expect_regex}" -DWORKDIR=${_out} -P ${_run})
+    set_tests_properties(puppetry_inspect_${name} PROPERTIES TIMEOUT 120)
+  endfunction()
+  puppetry_inspect_test(usage 1 "usage: puppetry-inspect")
+  puppetry_inspect_test(missing-file 1 "no/such.asf: cannot open file" no/such.asf)
+  puppetry_inspect_test(empty-asf 1 "empty.asf:1: empty file" ${_bad}/empty.asf)
+  puppetry_inspect_test(no-bonedata 1 "no_bonedata.asf:13: missing ':bonedata'" ${_bad}/no_bonedata.asf)
+  puppetry_inspect_test(cycle 1 "cycle.asf:[0-9]+: cycle" ${_bad}/cycle.asf)
+  puppetry_inspect_test(not-asf 1 "not_a_skeleton.asf:1: not an ASF file" ${_bad}/not_a_skeleton.asf)
+  puppetry_inspect_test(truncated-bvh 1 "truncated.bvh:15: truncated" ${_bad}/truncated.bvh)
+  puppetry_inspect_test(unknown-option 1 "unknown option" ${_bad}/truncated.bvh --frobnicate)
+  set(_cmu ${PUPPETRY_DEFAULT_DATA}/cmu)
+  if(DEFINED ENV{PUPPETRY_DATA})
+    set(_cmu $ENV{PUPPETRY_DATA}/cmu)
+  endif()
+  if(EXISTS ${_cmu}/16/16.asf)
+    puppetry_inspect_test(cmu-asf 0 "joints: 31.*lfemur" ${_cmu}/16/16.asf)
+    puppetry_inspect_test(cmu-amc-to-bvh 0 "frames: 471.*rate: 120.*duration: 3.917 s.*wrote .*16_15.bvh"
+      ${_cmu}/16/16.asf ${_cmu}/16/16_15.amc --bvh ${_out}/16_15.bvh)
+    puppetry_inspect_test(cmu-bvh 0 "joints: 31.*frames: 471.*rate: 120" ${_out}/16_15.bvh)
+    set_tests_properties(puppetry_inspect_cmu-bvh PROPERTIES DEPENDS puppetry_inspect_cmu-amc-to-bvh)
+    puppetry_inspect_test(amc-with-wrong-asf 1 "dof_mismatch_crlf.amc:[0-9]+: bone" ${_cmu}/16/16.asf ${_bad}/dof_mismatch_crlf.amc)
+  else()
+    message(STATUS "puppetry: CMU data not found at ${_cmu}; puppetry-inspect data tests not registered")
+  endif()
+endif()

@@ -1,0 +1,77 @@
+// Optional: Debian's Blender imports a BVH written by puppetry (headless, `blender -b --python`);
+// checks bone and frame counts. Skipped when blender is not installed.
+#include <adapters/asf/asf.hpp>
+#include <adapters/bvh/bvh.hpp>
+
+#include <catch2/catch.hpp>
+
+#include "test_data.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace puppetry;
+namespace fs = std::filesystem;
+
+namespace {
+
+bool have_blender() { return std::system("command -v blender >/dev/null 2>&1") == 0; }
+
+std::string run_capture(const std::string& cmd, int& rc) {
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) {
+    rc = -1;
+    return out;
+  }
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int st = pclose(p);
+  rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Blender imports puppetry's BVH with all bones and frames", "[io][bvh][blender]") {
+  if (!have_blender()) {
+    WARN("SKIPPED: blender not installed (Debian: apt-get install blender)");
+    return;
+  }
+  const fs::path dir = fs::temp_directory_path() / "puppetry_test_blender";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Clip clip;
+  const fs::path cmu = puppetry_test::cmu_dir();
+  if (!cmu.empty()) {
+    const asf::Asf a = asf::read_asf((cmu / "16" / "16.asf").string());
+    clip = asf::read_amc(a, (cmu / "16" / "16_35.amc").string());
+  } else {  // a small authored clip
+    clip.name = "authored";
+    clip.fps = 30;
+    clip.skeleton.add("hips", -1, Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0.3, 0));
+    clip.skeleton.add("spine", 0, Eigen::Vector3d(0, 0.3, 0), Eigen::Vector3d(0, 0.4, 0));
+    clip.skeleton.add("leg", 0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, -0.9, 0));
+    for (int f = 0; f < 20; ++f) {
+      Pose p(3);
+      p.root = Eigen::Vector3d(0.01 * f, 1, 0);
+      p.local[1] = Eigen::AngleAxisd(0.05 * f, Eigen::Vector3d::UnitX());
+      clip.frames.push_back(p);
+    }
+  }
+  const std::string bvh_path = (dir / "clip.bvh").string();
+  bvh::write_bvh(bvh_path, clip);
+  const std::string script = std::string(PUPPETRY_SOURCE_DIR) + "/tests/io/blender_import.py";
+  const std::string cmd = "blender -b --factory-startup --python-exit-code 3 --python '" + script + "' -- '" + bvh_path +
+                          "' " + std::to_string(clip.skeleton.size()) + " " + std::to_string(clip.frame_count()) + " 2>&1";
+  int rc = 0;
+  const std::string out = run_capture(cmd, rc);
+  INFO(out);
+  CHECK(rc == 0);
+  CHECK(out.find("PUPPETRY_BLENDER_OK") != std::string::npos);
+  fs::remove_all(dir);
+}
