@@ -67,9 +67,10 @@ TEST_CASE("Controller::update allocates nothing after construction (all modes, E
   int modes = 0;
   g_news = 0;
   g_counting = true;
-  delete new int(1);  // the hook counts
+  ::operator delete(::operator new(16));  // the hook counts (a direct call cannot be elided)
+  { std::vector<int> v(8, 1); REQUIRE(v[7] == 1); }
   g_counting = false;
-  REQUIRE(g_news.load() == 1);
+  REQUIRE(g_news.load() == 2);
   g_news = 0;
   g_counting = true;
   for (std::size_t k = 12; k < frames.size(); ++k) {
