@@ -4,14 +4,11 @@
 #pragma once
 
 #include "bench_data.hpp"
+#include "cmu_fixture.hpp"
 #include "synthetic_frames.hpp"
 
+#include <puppetry/motion_database.hpp>
 #include <puppetry/recogniser.hpp>
-
-#if __has_include(<adapters/asf/clip_index.hpp>)
-#include <adapters/asf/clip_index.hpp>
-#define PUPPETRY_BENCH_HAVE_ASF 1
-#endif
 
 #include <cmath>
 #include <memory>
@@ -25,6 +22,7 @@ inline std::vector<std::string> paper_motion_names() {
 }
 
 struct TrainedRecogniser {
+  std::shared_ptr<const puppetry::MotionDatabase<puppetry::HeadingFeatures>> db;  ///< the tracker-frame database
   std::shared_ptr<const puppetry::RecogniserModel> model;
   std::vector<puppetry::TrackerFrame> replay;  ///< frames to push (a whole database clip)
   std::string source;                          ///< "CMU (47 clips)" or "synthetic"
@@ -43,20 +41,19 @@ inline const TrainedRecogniser& trained_recogniser() {
     TrainedRecogniser t;
     RecogniserConfig cfg;  // the defaults (512 ms, PCA 16, k 9)
     const double rate = 30.0;
-    MotionDatabase<HeadingFeatures> db(paper_motion_names(), HeadingFeatures(cfg.parts), rate);
+    auto dbp = std::make_shared<MotionDatabase<HeadingFeatures>>(paper_motion_names(), HeadingFeatures(cfg.parts), rate);
+    MotionDatabase<HeadingFeatures>& db = *dbp;
     bool loaded = false;
 #if PUPPETRY_BENCH_HAVE_ASF
-    if (!cmu_dir().empty()) {
-      const auto rows = asf::read_clip_index((cmu_dir() / "INDEX.tsv").string());
-      asf::ClipLoader loader;
-      for (const auto& row : rows) {
-        const Clip c = loader.load(row);
+    if (const CmuData* cmu = cmu_data()) {
+      for (std::size_t k = 0; k < cmu->rows.size(); ++k) {
+        const auto& row = cmu->rows[k];
         std::vector<LabelSegment> segs;
         for (const auto& s : row.segments) segs.push_back({s.cls, s.first, s.last});
-        db.add_clip(c, row.subject, row.cls, segs);
+        db.add_clip(cmu->clips[k], row.subject, row.cls, segs);
       }
-      t.source = "CMU (" + std::to_string(rows.size()) + " clips)";
-      loaded = !rows.empty();
+      t.source = "CMU (" + std::to_string(cmu->rows.size()) + " clips)";
+      loaded = true;
     }
 #endif
     if (!loaded) {
@@ -77,6 +74,7 @@ inline const TrainedRecogniser& trained_recogniser() {
     for (std::size_t c = 0; c < db.clips.size(); ++c)
       if (db.clips[c].frames.size() > db.clips[best].frames.size()) best = c;
     t.replay = db.clips[best].frames;
+    t.db = dbp;
     return t;
   }();
   return r;
