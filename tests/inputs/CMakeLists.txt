@@ -7,3 +7,31 @@ if(TARGET puppetry::json)
   list(APPEND _inputs_libs puppetry::json)
 endif()
 puppetry_add_test(NAME test_inputs SOURCES ${_inputs_sources} LIBS ${_inputs_libs})
+
+# puppetry-openni-check error paths, without hardware: no sensor, a missing .oni, a file that is
+# not an .oni recording. (On a machine with a sensor attached, the first one is skipped.)
+if(TARGET puppetry-openni-check)
+  set(_check $<TARGET_FILE:puppetry-openni-check>)
+  set(_junk ${CMAKE_CURRENT_BINARY_DIR}/not_a_recording.oni)
+  file(WRITE ${_junk} "not an OpenNI recording\n")
+  if(NOT DEFINED ENV{PUPPETRY_HAVE_SENSOR})
+    add_test(NAME openni_check_no_device
+             COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${_check}" -DEXPECT_RC=3
+                     "-DEXPECT_MESSAGE=puppetry-openni-check: no OpenNI2 device found"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+  endif()
+  add_test(NAME openni_check_missing_oni
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${_check};--oni;${CMAKE_CURRENT_BINARY_DIR}/missing.oni" -DEXPECT_RC=3
+                   "-DEXPECT_MESSAGE=cannot open recording '[^']*missing.oni': file not found"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+  add_test(NAME openni_check_not_an_oni
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${_check};--oni;${_junk}" -DEXPECT_RC=3
+                   "-DEXPECT_MESSAGE=cannot open recording '[^']*not_a_recording.oni'"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+  add_test(NAME openni_check_bad_argument
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${_check};--bogus" -DEXPECT_RC=1
+                   "-DEXPECT_MESSAGE=unknown argument '--bogus'"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+  set_tests_properties(openni_check_missing_oni openni_check_not_an_oni openni_check_bad_argument
+                       PROPERTIES TIMEOUT 60)
+endif()

@@ -1,0 +1,38 @@
+# OpenNI2 (+ NiTE2) live input, optional: built only when OpenNI2 is found (Debian
+# libopenni2-dev: /usr/include/openni2, libOpenNI2.so). The skeleton part needs NiTE2, which is
+# no longer distributed: point NITE2_ROOT (CMake variable or environment) at an unpacked NiTE2
+# SDK (Include/NiTE.h, Redist/libNiTE2.so).
+find_path(PUPPETRY_OPENNI2_INCLUDE_DIR OpenNI.h PATH_SUFFIXES openni2 HINTS ENV OPENNI2_INCLUDE)
+find_library(PUPPETRY_OPENNI2_LIBRARY OpenNI2 HINTS ENV OPENNI2_REDIST)
+if(NOT PUPPETRY_OPENNI2_INCLUDE_DIR OR NOT PUPPETRY_OPENNI2_LIBRARY)
+  message(STATUS "puppetry: OpenNI2 not found (Debian libopenni2-dev); puppetry-openni-check skipped")
+  return()
+endif()
+
+if(NOT NITE2_ROOT AND DEFINED ENV{NITE2_ROOT})
+  set(NITE2_ROOT $ENV{NITE2_ROOT})
+endif()
+set(NITE2_ROOT "${NITE2_ROOT}" CACHE PATH "Folder of an unpacked NiTE2 SDK (Include/NiTE.h, Redist/libNiTE2.so)")
+find_path(PUPPETRY_NITE2_INCLUDE_DIR NiTE.h HINTS ${NITE2_ROOT}/Include ${NITE2_ROOT}/include PATH_SUFFIXES nite2)
+find_library(PUPPETRY_NITE2_LIBRARY NiTE2 HINTS ${NITE2_ROOT}/Redist ${NITE2_ROOT}/lib)
+
+add_executable(puppetry-openni-check puppetry_openni_check.cpp)
+target_include_directories(puppetry-openni-check PRIVATE ${PUPPETRY_SOURCE_DIR}/examples ${PUPPETRY_OPENNI2_INCLUDE_DIR})
+target_link_libraries(puppetry-openni-check PRIVATE puppetry::puppetry ${PUPPETRY_OPENNI2_LIBRARY})
+if(TARGET puppetry::json)
+  target_link_libraries(puppetry-openni-check PRIVATE puppetry::json)
+  target_compile_definitions(puppetry-openni-check PRIVATE PUPPETRY_HAVE_RECORDING=1)
+endif()
+if(PUPPETRY_NITE2_INCLUDE_DIR AND PUPPETRY_NITE2_LIBRARY)
+  message(STATUS "puppetry: NiTE2 found (${PUPPETRY_NITE2_LIBRARY}); puppetry-openni-check tracks skeletons")
+  target_include_directories(puppetry-openni-check PRIVATE ${PUPPETRY_NITE2_INCLUDE_DIR})
+  target_link_libraries(puppetry-openni-check PRIVATE ${PUPPETRY_NITE2_LIBRARY})
+  target_compile_definitions(puppetry-openni-check PRIVATE PUPPETRY_HAVE_NITE2=1)
+  set(PUPPETRY_HAVE_NITE2 ON CACHE INTERNAL "")
+else()
+  message(STATUS "puppetry: NiTE2 not found (set NITE2_ROOT); puppetry-openni-check built without skeletons")
+  set(PUPPETRY_HAVE_NITE2 OFF CACHE INTERNAL "")
+endif()
+if(NOT MSVC)
+  target_compile_options(puppetry-openni-check PRIVATE -Wall -Wextra)
+endif()
