@@ -1,0 +1,12 @@
+# puppetry-author: writes the shipped demo material (data/demo/). Needs nlohmann-json (the
+# recording adapter writes performer.jsonl).
+if(TARGET puppetry::json)
+  add_executable(puppetry-author author.cpp)
+  target_link_libraries(puppetry-author PRIVATE puppetry::json)
+  target_include_directories(puppetry-author PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PUPPETRY_SOURCE_DIR}/examples)
+  if(NOT MSVC)
+    target_compile_options(puppetry-author PRIVATE -Wall -Wextra)
+  endif()
+else()
+  message(STATUS "puppetry: nlohmann-json not found; puppetry-author skipped")
+endif()
