@@ -35,3 +35,10 @@ if(TARGET puppetry-openni-check)
   set_tests_properties(openni_check_missing_oni openni_check_not_an_oni openni_check_bad_argument
                        PROPERTIES TIMEOUT 60)
 endif()
+
+# The adapter's NiTE2 code path against a scripted stand-in for NiTE2 (closed, not distributed).
+if(PUPPETRY_OPENNI2_INCLUDE_DIR AND PUPPETRY_OPENNI2_LIBRARY)
+  puppetry_add_test(NAME test_inputs_openni SOURCES test_openni_fake.cpp LIBS ${PUPPETRY_OPENNI2_LIBRARY})
+  target_include_directories(test_inputs_openni PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fake_nite ${PUPPETRY_OPENNI2_INCLUDE_DIR})
+  target_compile_definitions(test_inputs_openni PRIVATE PUPPETRY_HAVE_NITE2=1)
+endif()

@@ -108,11 +108,13 @@ class NiteSource {
     int max_empty_reads = 0;   ///< give up after this many frames without a tracked user (0: never)
   };
 
-  explicit NiteSource(Session& session) : NiteSource(session, Options()) {}
-  NiteSource(Session& session, const Options& o) : opt_(o), joints_(tracker_joint_set()) {
+  explicit NiteSource(Session& session) : NiteSource(&session.device(), Options()) {}
+  NiteSource(Session& session, const Options& o) : NiteSource(&session.device(), o) {}
+  /// On an open device, or (null) on the first device NiTE finds itself.
+  NiteSource(::openni::Device* device, const Options& o) : opt_(o), joints_(tracker_joint_set()) {
     if (nite::NiTE::initialize() != nite::STATUS_OK) throw Error("NiTE2 initialisation failed");
     nite_ = true;
-    if (tracker_.create(&session.device()) != nite::STATUS_OK)
+    if (tracker_.create(device) != nite::STATUS_OK)
       throw Error("NiTE2 user tracker could not start on this device (is the NiTE2/ data folder in the working directory?)");
     rate_ = 30.0;
   }
