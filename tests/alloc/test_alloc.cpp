@@ -368,3 +368,124 @@ TEST_CASE("alloc: FlannSearch single kd-tree allocates only FLANN's own per-quer
 }
 #endif
 #endif
+
+#if __has_include(<puppetry/controller.hpp>) && __has_include("../controller/scenario.hpp")
+#include "../controller/scenario.hpp"  // the controller tests' synthetic CMU-like library and performer
+#include <puppetry/controller.hpp>
+
+namespace {
+
+/// A performer stream: stance, walking in place, waving, reaching (precomputed: building a
+/// frame through cmu_map allocates, the controller must not).
+std::vector<puppetry::TrackerFrame> performer_stream(const puppetry::Skeleton& performer, int n) {
+  using namespace synth;
+  std::vector<puppetry::TrackerFrame> out;
+  const puppetry::Clip w = walk(performer, 0.0, 0.0, 1.0, 4, 30.0, "walk_in_place");
+  puppetry::Pose p(performer.size());
+  for (int k = 0; k < n; ++k) {
+    const double t = k / 30.0;
+    const int phase = (k / 90) % 4;
+    if (phase == 0) p = standing(performer);
+    else if (phase == 1) w.sample(t, p, true);
+    else if (phase == 2) p = waving(performer, t);
+    else p = reaching(performer);
+    out.push_back(sensor_frame(performer, p, t));
+  }
+  return out;
+}
+
+template <class R>
+long long controller_allocations(puppetry::Controller<R>& ctl, const std::vector<puppetry::TrackerFrame>& frames, int warmup,
+                                 int* modes) {
+  const double dt = 1.0 / 30.0;
+  int k = 0;
+  for (; k < warmup; ++k) ctl.update(frames[static_cast<std::size_t>(k)], dt);
+  return allocations_during([&] {
+    for (; k < static_cast<int>(frames.size()); ++k) ++modes[static_cast<int>(ctl.update(frames[static_cast<std::size_t>(k)], dt).mode)];
+  });
+}
+
+}  // namespace
+
+TEST_CASE("alloc: Controller::update allocates nothing after warm-up (scripted MC/HC/DM/jump)", "[alloc]") {
+  using namespace puppetry;
+  const Skeleton character = synth::cmu_like(1.0), performer = synth::cmu_like(0.9);
+  const auto frames = performer_stream(performer, 900);
+  std::vector<ScriptedRecogniser::Step> steps;
+  for (int s = 0; s < 60; ++s) {
+    const double until = 0.5 * (s + 1);
+    switch (s % 5) {
+      case 0: steps.push_back({until, ScriptedRecogniser::mc(synth::kWalk)}); break;
+      case 1: steps.push_back({until, ScriptedRecogniser::hc(synth::kWalk, BodyPartMask(1u << kBodyRightArm))}); break;
+      case 2: steps.push_back({until, ScriptedRecogniser::dm()}); break;
+      case 3: steps.push_back({until, ScriptedRecogniser::mc(synth::kJump)}); break;
+      default: steps.push_back({until, ScriptedRecogniser::mc(synth::kWalkLeft)}); break;
+    }
+  }
+  Controller<ScriptedRecogniser> ctl(character, synth::library(character), ScriptedRecogniser(steps));
+  int modes[3] = {0, 0, 0};
+  const long long n = controller_allocations(ctl, frames, 90, modes);
+  CHECK(n == 0);
+  CHECK(modes[0] > 0);
+  CHECK(modes[1] > 0);
+  CHECK(modes[2] > 0);
+}
+
+#if __has_include(<puppetry/recogniser.hpp>) && __has_include(<puppetry/motion_database.hpp>)
+TEST_CASE("alloc: Controller<Recogniser>::update (default recogniser) allocates nothing after warm-up", "[alloc]") {
+  using namespace puppetry;
+  const Skeleton character = synth::cmu_like(1.0), performer = synth::cmu_like(0.9);
+  const auto frames = performer_stream(performer, 600);
+  RecogniserConfig cfg;
+  cfg.window_ms = 256.0;
+  MotionDatabase<HeadingFeatures> db({"idle", "walk_forward", "walk_left", "walk_right", "jump_low"}, HeadingFeatures(cfg.parts), 30.0);
+  for (int i = 0; i < 5; ++i) {
+    std::vector<TrackerFrame> fs;
+    for (int k = 0; k < 60; ++k) fs.push_back(frames[static_cast<std::size_t>((i * 90 + k) % frames.size())]);
+    db.add_frames("m" + std::to_string(i), "s0", i, fs);
+  }
+  db.build_windows(FeatureWindow::frames_for(cfg.window_ms, 30.0));
+  std::vector<int> train(db.windows.size());
+  for (std::size_t w = 0; w < train.size(); ++w) train[w] = static_cast<int>(w);
+  auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, train, cfg));
+  Controller<Recogniser<BruteForceSearch>> ctl(character, synth::library(character), Recogniser<BruteForceSearch>(model));
+  int modes[3] = {0, 0, 0};
+  CHECK(controller_allocations(ctl, frames, 90, modes) == 0);
+}
+#endif
+
+#if __has_include(<puppetry/paper_recogniser.hpp>)
+namespace {
+/// The paper's recogniser behind the Controller's push() concept (as puppetry-bench does).
+struct PaperPush {
+  std::shared_ptr<puppetry::PaperRecogniser<float>> rec;
+  puppetry::FeatureWindow window{8};
+  puppetry::Intention out;
+  const puppetry::Intention& push(const puppetry::TrackerFrame& f) {
+    window.push(f);
+    if (window.full()) rec->recognise(window, out);
+    return out;
+  }
+};
+}  // namespace
+
+TEST_CASE("alloc: Controller::update with the paper's recogniser (MaskSearch) allocates nothing after warm-up", "[alloc]") {
+  using namespace puppetry;
+  const Skeleton character = synth::cmu_like(1.0), performer = synth::cmu_like(0.9);
+  const auto frames = performer_stream(performer, 600);
+  const MotionLabels labels = MotionLabels::paper();
+  std::vector<std::vector<FeatureWindow>> windows(static_cast<std::size_t>(labels.size()));
+  for (int i = 0; i < labels.size(); ++i)
+    for (int s = 0; s < 12; ++s) {
+      FeatureWindow w(8);
+      for (int k = 0; k < 8; ++k) w.push(frames[static_cast<std::size_t>((i * 37 + s * 5 + k) % frames.size())]);
+      windows[static_cast<std::size_t>(i)].push_back(w);
+    }
+  PaperPush push;
+  push.rec = std::make_shared<PaperRecogniser<float>>(PaperRecogniser<float>::from_windows(labels, PaperFeatures<float>(), windows));
+  Controller<PaperPush> ctl(character, synth::library(character), push);
+  int modes[3] = {0, 0, 0};
+  CHECK(controller_allocations(ctl, frames, 90, modes) == 0);
+}
+#endif
+#endif
