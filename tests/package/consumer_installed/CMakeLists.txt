@@ -1,0 +1,34 @@
+# Consumer of the *installed* puppetry package (tests/package, run by ctest).
+cmake_minimum_required(VERSION 3.16)
+project(puppetry_consumer_installed LANGUAGES CXX)
+
+find_package(puppetry 0.1 CONFIG REQUIRED COMPONENTS json)
+foreach(t puppetry::puppetry puppetry::json)
+  if(NOT TARGET ${t})
+    message(FATAL_ERROR "find_package(puppetry) did not define ${t}")
+  endif()
+endforeach()
+get_target_property(inc puppetry::puppetry INTERFACE_INCLUDE_DIRECTORIES)
+string(FIND "${inc}" "${EXPECTED_PREFIX}" at)
+if(NOT at EQUAL 0)
+  message(FATAL_ERROR "puppetry::puppetry include directories '${inc}' are not in the install prefix ${EXPECTED_PREFIX}")
+endif()
+message(STATUS "puppetry ${puppetry_VERSION} found at ${puppetry_DIR}")
+
+# A component that does not exist must make find_package fail (not silently succeed).
+find_package(puppetry CONFIG QUIET COMPONENTS no_such_component)
+if(puppetry_FOUND)
+  message(FATAL_ERROR "find_package(puppetry COMPONENTS no_such_component) succeeded")
+endif()
+# The optional flann component, when FLANN is installed.
+find_package(puppetry CONFIG QUIET COMPONENTS flann)
+if(puppetry_FOUND AND NOT TARGET puppetry::flann)
+  message(FATAL_ERROR "find_package(puppetry COMPONENTS flann) succeeded without puppetry::flann")
+endif()
+find_package(puppetry CONFIG REQUIRED COMPONENTS json)  # restore puppetry_FOUND
+
+add_executable(core_only ${COMMON}/core_only.cpp)
+target_link_libraries(core_only PRIVATE puppetry::puppetry)
+add_executable(with_json ${COMMON}/with_json.cpp)
+target_link_libraries(with_json PRIVATE puppetry::json)
+add_custom_target(run_consumer COMMAND core_only COMMAND with_json DEPENDS core_only with_json)

@@ -1,0 +1,51 @@
+# Runs one packaging test (see CMakeLists.txt). Inputs: MODE (installed|subdirectory),
+# PUPPETRY_SOURCE, CONSUMER, COMMON, WORK, GENERATOR, CXX.
+function(step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "${what}: ok")
+  set(step_output "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+set(gen -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release)
+
+if(MODE STREQUAL "installed")
+  set(prefix ${WORK}/prefix)
+  step("configure puppetry" ${CMAKE_COMMAND} -S ${PUPPETRY_SOURCE} -B ${WORK}/puppetry-build ${gen}
+       -DCMAKE_INSTALL_PREFIX=${prefix} -DPUPPETRY_BUILD_TESTS=OFF -DPUPPETRY_BUILD_EXAMPLES=OFF
+       -DPUPPETRY_BUILD_BENCHMARKS=OFF -DPUPPETRY_INSTALL=ON)
+  step("build puppetry" ${CMAKE_COMMAND} --build ${WORK}/puppetry-build)
+  step("install puppetry" ${CMAKE_COMMAND} --install ${WORK}/puppetry-build)
+  foreach(f include/puppetry/skeleton.hpp include/puppetry/puppetry.hpp)
+    if(NOT EXISTS ${prefix}/${f})
+      message(FATAL_ERROR "install did not write ${prefix}/${f}")
+    endif()
+  endforeach()
+  file(GLOB_RECURSE cfg ${prefix}/*/puppetryConfig.cmake)
+  if(NOT cfg)
+    message(FATAL_ERROR "install did not write puppetryConfig.cmake under ${prefix}")
+  endif()
+  # The consumer must find the installed package, not the source tree or a build tree.
+  step("configure consumer" ${CMAKE_COMMAND} -S ${CONSUMER} -B ${WORK}/consumer-build ${gen}
+       -DCMAKE_PREFIX_PATH=${prefix} -DEXPECTED_PREFIX=${prefix} -DCOMMON=${COMMON}
+       -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+  message("${step_output}")
+else()
+  step("configure consumer" ${CMAKE_COMMAND} -S ${CONSUMER} -B ${WORK}/consumer-build ${gen}
+       -DPUPPETRY_DIR=${PUPPETRY_SOURCE} -DCOMMON=${COMMON})
+  message("${step_output}")
+endif()
+step("build consumer" ${CMAKE_COMMAND} --build ${WORK}/consumer-build)
+step("run consumer" ${CMAKE_COMMAND} --build ${WORK}/consumer-build --target run_consumer)
+message("${step_output}")
+if(NOT step_output MATCHES "consumer core: ok")
+  message(FATAL_ERROR "the core consumer program did not report success")
+endif()
+if(MODE STREQUAL "installed" AND NOT step_output MATCHES "consumer json: ok")
+  message(FATAL_ERROR "the json consumer program did not report success")
+endif()
+file(REMOVE_RECURSE ${WORK})
