@@ -42,3 +42,6 @@ if(PUPPETRY_OPENNI2_INCLUDE_DIR AND PUPPETRY_OPENNI2_LIBRARY)
   target_include_directories(test_inputs_openni PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fake_nite ${PUPPETRY_OPENNI2_INCLUDE_DIR})
   target_compile_definitions(test_inputs_openni PRIVATE PUPPETRY_HAVE_NITE2=1)
 endif()
+
+# Zero allocation on the runtime input path (a counting global allocator: its own executable).
+puppetry_add_test(NAME test_inputs_alloc SOURCES test_inputs_alloc.cpp)
