@@ -34,7 +34,10 @@ struct FlannOptions {
   int trees = 1;           ///< kKdTree
   int checks = flann::FLANN_CHECKS_UNLIMITED;  ///< kKdTree: -1 = unlimited (exact, needs trees = 1)
   float eps = 0.0f;        ///< kd-tree pruning slack (0 = exact)
-  unsigned seed = 20170401u;  ///< FLANN's randomized trees use std::rand: seeded with std::srand(seed) before building
+  /// std::srand(seed) before building randomized trees (FLANN's rand_int). Not enough for
+  /// reproducible trees: FLANN 1.9.2 also shuffles with std::random_device (kdtree_index.h:269),
+  /// so approximate results (not exact ones) vary slightly from build to build.
+  unsigned seed = 20170401u;
 
   static FlannOptions exact() { return {}; }
   static FlannOptions exact_linear() {

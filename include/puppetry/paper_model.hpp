@@ -33,7 +33,10 @@ struct SearchResult {
 
 /// The model both paper searches read: per motion its active joints (compacted: the k-th active
 /// joint of motion i sits at slot offset(i) + k, in ascending joint order), the means and
-/// thresholds gathered in that order, the constrained masks, σp/σv, and the table.
+/// thresholds gathered in that order, the constrained masks, σp/σv, and the table. Queries are
+/// in the thresholds' feature layout (PaperFeatures by default; any FeatureSet's layout through
+/// paper_thresholds(layout, ...), a joint's group-0 / group-1 dimensions then being its
+/// "position" / "velocity").
 template <class S = float>
 class PaperModel {
  public:
@@ -64,14 +67,32 @@ class PaperModel {
       if ((active[i] | constrained_[i]) & ~all)
         throw Error("PaperModel: motion " + std::to_string(i) + " labels a joint beyond the " + std::to_string(J) + " joints");
     table_ = CombinationTable(active);
+    // The dimensions each (joint, group) reads: the thresholds' layout, or PaperFeatures'.
+    const FeatureLayout L = thresholds_.layout.dimension > 0 ? thresholds_.layout : paper_layout(J);
+    const bool generic = thresholds_.layout.dimension > 0;
+    auto mean_of = [&](int i, int d) {
+      if (generic) return thresholds_.mean[static_cast<std::size_t>(i) * static_cast<std::size_t>(L.dimension) + static_cast<std::size_t>(d)];
+      return d < J ? thresholds_.mean_p[thresholds_.at(i, d)] : thresholds_.mean_v[thresholds_.at(i, d - J)];
+    };
     for (int i = 0; i < motions(); ++i) {
       slot_offset_.push_back(static_cast<int>(slot_joint_.size()));
       for (int k = 0; k < J; ++k) {
         if (!(active[static_cast<std::size_t>(i)] & (JointMask(1) << k))) continue;
         const std::size_t x = thresholds_.at(i, k);
         slot_joint_.push_back(k);
-        mean_p_.push_back(thresholds_.mean_p[x]);
-        mean_v_.push_back(thresholds_.mean_v[x]);
+        int count[2] = {0, 0};
+        for (int g = 0; g < 2; ++g) {
+          (g == 0 ? slot_pd_ : slot_vd_).push_back(static_cast<int>(dim_.size()));
+          for (int d = 0; d < L.dimension; ++d)
+            if (L.joint[static_cast<std::size_t>(d)] == k && L.group[static_cast<std::size_t>(d)] == g) {
+              dim_.push_back(d);
+              dim_mean_.push_back(mean_of(i, d));
+              ++count[g];
+            }
+          (g == 0 ? slot_pn_ : slot_vn_).push_back(count[g]);
+        }
+        if (count[0] + count[1] == 0)
+          throw Error("PaperModel: active joint " + std::to_string(k) + " of motion " + std::to_string(i) + " has no position or velocity feature");
         tau_p_.push_back(thresholds_.tau_p[x]);
         tau_v_.push_back(thresholds_.tau_v[x]);
       }
@@ -82,8 +103,8 @@ class PaperModel {
 
   int motions() const { return thresholds_.motions; }
   int joints() const { return thresholds_.joints; }
-  /// Query length: the PaperFeatures layout, J positions then J velocities.
-  int dimension() const { return 2 * thresholds_.joints; }
+  /// Query length: the thresholds' layout dimension (PaperFeatures: J positions then J velocities).
+  int dimension() const { return thresholds_.dimension(); }
   const CombinationTable& table() const { return table_; }
   const PaperThresholds<S>& thresholds() const { return thresholds_; }
   JointMask constrained(int motion) const { return constrained_[static_cast<std::size_t>(motion)]; }
@@ -101,21 +122,20 @@ class PaperModel {
 
   /// The per-query step both searches share (identical arithmetic, so they agree exactly).
   /// For every motion i: e_p[slot], e_v[slot] = squared differences of its active joints (in slot
-  /// order), and in_rank[i] = the compacted mask (bit k = k-th active joint) of the joints with
-  /// |p̌ − p̄| <= τp and |v̌ − v̄| <= τv; 0 when motion i's constrained joints are not all in
+  /// order; for vector features, squared norms over the joint's group), and in_rank[i] = the
+  /// compacted mask (bit k = k-th active joint) of the joints with |p̌ − p̄| <= τp and
+  /// |v̌ − v̄| <= τv (group_deviation); 0 when motion i's constrained joints are not all in
   /// `still` (the gate failed). A NaN feature is never within a threshold. No allocation.
   void prepare(const S* q, JointMask still, S* e_p, S* e_v, std::uint32_t* in_rank) const {
-    const int J = joints();
     for (int i = 0; i < motions(); ++i) {
       const int b = slot_offset_[static_cast<std::size_t>(i)], e = slot_offset_[static_cast<std::size_t>(i) + 1];
       std::uint32_t in = 0;
       for (int s = b; s < e; ++s) {
         const std::size_t x = static_cast<std::size_t>(s);
-        const int k = slot_joint_[x];
-        const S ap = q[k] - mean_p_[x], av = q[J + k] - mean_v_[x];
-        e_p[x] = ap * ap;
-        e_v[x] = av * av;
-        if (std::abs(ap) <= tau_p_[x] && std::abs(av) <= tau_v_[x]) in |= std::uint32_t(1) << (s - b);
+        const int pb = slot_pd_[x], vb = slot_vd_[x];
+        const S ap = group_deviation(q, dim_.data() + pb, dim_mean_.data() + pb, slot_pn_[x], e_p + x);
+        const S av = group_deviation(q, dim_.data() + vb, dim_mean_.data() + vb, slot_vn_[x], e_v + x);
+        if (ap <= tau_p_[x] && av <= tau_v_[x]) in |= std::uint32_t(1) << (s - b);
       }
       const bool gate = (constrained_[static_cast<std::size_t>(i)] & ~still) == 0;
       in_rank[i] = gate ? in : 0u;
@@ -172,8 +192,7 @@ class PaperModel {
   /// Throws puppetry::Error unless `size` equals dimension().
   void check_dimension(int size) const {
     if (size != dimension())
-      throw Error("paper search: query has " + std::to_string(size) + " features, the model expects " + std::to_string(dimension()) + " (2 × " +
-                  std::to_string(joints()) + " joints)");
+      throw Error("paper search: query has " + std::to_string(size) + " features, the model expects " + std::to_string(dimension()));
   }
 
  private:
@@ -182,7 +201,10 @@ class PaperModel {
   CombinationTable table_;
   std::vector<int> slot_offset_;  // motions()+1
   std::vector<int> slot_joint_;
-  std::vector<S> mean_p_, mean_v_, tau_p_, tau_v_;
+  std::vector<int> slot_pd_, slot_pn_, slot_vd_, slot_vn_;  // per slot: first entry in dim_ and count, position / velocity
+  std::vector<int> dim_;                                    // query dimensions read by the slots
+  std::vector<S> dim_mean_;                                 // the motion's mean of each
+  std::vector<S> tau_p_, tau_v_;
   std::array<int, 32> body_part_{};
 };
 

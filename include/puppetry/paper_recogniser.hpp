@@ -13,6 +13,7 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace puppetry {
@@ -27,14 +28,17 @@ struct PaperRecogniserOptions {
 
 /// Built offline from per-motion training data; recognise() is the per-frame runtime step
 /// (no allocation). Search = MaskSearch<S> (default) or ExhaustiveSearch<S>: same answer.
-template <class S = float, class Search = MaskSearch<S>>
+/// FeatureSet = PaperFeatures<S> (the paper) or any FeatureSet with Scalar S (its group-0 /
+/// group-1 dimensions of a joint are that joint's position / velocity, see thresholds.hpp).
+template <class S = float, class Search = MaskSearch<S>, class FeatureSet = PaperFeatures<S>>
 class PaperRecogniser {
  public:
   using Scalar = S;
+  static_assert(std::is_same<typename FeatureSet::Scalar, S>::value, "PaperRecogniser: FeatureSet::Scalar must be S");
 
-  /// From per-motion lists of per-window PaperFeatures vectors (`training[i][w]`, 2K values).
+  /// From per-motion lists of per-window feature vectors (`training[i][w]`, features.dimension() values).
   /// The labels' joint names must be the feature set's joint names, in order.
-  PaperRecogniser(const MotionLabels& labels, PaperFeatures<S> features, const std::vector<std::vector<std::vector<S>>>& training,
+  PaperRecogniser(const MotionLabels& labels, FeatureSet features, const std::vector<std::vector<std::vector<S>>>& training,
                   PaperRecogniserOptions options = {})
       : features_(std::move(features)), options_(options) {
     labels.validate();
@@ -47,8 +51,12 @@ class PaperRecogniser {
                     "' but the feature set's joint " + std::to_string(k) + " is '" + features_.joint_name(k) + "'");
     if (static_cast<int>(training.size()) != labels.size())
       throw Error(labels.source + ": " + std::to_string(labels.size()) + " motions labelled, training data for " + std::to_string(training.size()));
-    auto th = paper_thresholds<S>(training, features_.joint_count(), options.slack,
-                                  options.pool_sigma_over_active ? labels.active_masks() : std::vector<JointMask>{});
+    const std::vector<JointMask> pool = options.pool_sigma_over_active ? labels.active_masks() : std::vector<JointMask>{};
+    PaperThresholds<S> th;
+    if constexpr (std::is_same<FeatureSet, PaperFeatures<S>>::value)
+      th = paper_thresholds<S>(training, features_.joint_count(), options.slack, pool);
+    else
+      th = paper_thresholds<S>(layout_of(features_), training, options.slack, pool);
     model_ = std::make_shared<const PaperModel<S>>(labels, std::move(th));
     search_ = std::make_unique<Search>(model_);
     gate_ = StillnessGate(features_, labels.all_constrained(), options.still_max_displacement, options.gate);
@@ -58,21 +66,21 @@ class PaperRecogniser {
 
   /// From per-motion lists of windows (`windows[i]` = the training windows of motion i's clips).
   /// Throws puppetry::Error naming motion and window when a window has an untracked joint.
-  static PaperRecogniser from_windows(const MotionLabels& labels, PaperFeatures<S> features,
+  static PaperRecogniser from_windows(const MotionLabels& labels, FeatureSet features,
                                       const std::vector<std::vector<FeatureWindow>>& windows, PaperRecogniserOptions options = {}) {
     return PaperRecogniser(labels, features, features_of(features, windows, labels.motions), options);
   }
 
   /// Features of every window (offline helper; also what the eval tool feeds the constructor).
-  static std::vector<std::vector<std::vector<S>>> features_of(const PaperFeatures<S>& features, const std::vector<std::vector<FeatureWindow>>& windows,
+  static std::vector<std::vector<std::vector<S>>> features_of(const FeatureSet& features, const std::vector<std::vector<FeatureWindow>>& windows,
                                                               const std::vector<MotionLabel>& motions = {}) {
     std::vector<std::vector<std::vector<S>>> out(windows.size());
-    const JointMask all = features.joint_count() == 32 ? ~JointMask(0) : (JointMask(1) << features.joint_count()) - 1u;
+    const JointMask all = layout_of(features).joints();  // the joints that have features
     for (std::size_t i = 0; i < windows.size(); ++i)
       for (std::size_t w = 0; w < windows[i].size(); ++w) {
         std::vector<S> f(static_cast<std::size_t>(features.dimension()));
         const JointMask valid = features.compute(windows[i][w], f.data());
-        if (valid != all)
+        if ((valid & all) != all)
           throw Error("PaperRecogniser: motion " + (i < motions.size() ? "'" + motions[i].name + "'" : std::to_string(i)) + " window " +
                       std::to_string(w) + ": joints untracked or window shorter than 2 frames (valid mask " + std::to_string(valid) + ")");
         out[i].push_back(std::move(f));
@@ -93,7 +101,7 @@ class PaperRecogniser {
     return search_->run(f, still, out);
   }
 
-  const PaperFeatures<S>& features() const { return features_; }
+  const FeatureSet& features() const { return features_; }
   const PaperModel<S>& model() const { return *model_; }
   std::shared_ptr<const PaperModel<S>> shared_model() const { return model_; }
   const MotionLabels& labels() const { return names_; }
@@ -105,7 +113,7 @@ class PaperRecogniser {
   JointMask last_still() const { return still_; }
 
  private:
-  PaperFeatures<S> features_;
+  FeatureSet features_;
   PaperRecogniserOptions options_;
   std::shared_ptr<const PaperModel<S>> model_;
   std::unique_ptr<Search> search_;

@@ -190,3 +190,51 @@ TEST_CASE("PaperRecogniser: construction errors", "[recognition][paper]") {
   for (int i = 0; i < 8; ++i) t2[3][5].push(lost);
   CHECK_THROWS_WITH(PaperRecogniser<float>::from_windows(labels, PaperFeatures<float>(), t2), Catch::Contains("'walk_left' window 5"));
 }
+
+namespace {
+// A FeatureSet with vector features: per joint the mean root-relative position (3 dims, group 0)
+// and the mean |velocity| (1 dim, group 1) — the paper's search over richer features.
+struct VectorFeatures {
+  using Scalar = float;
+  PaperFeatures<float> paper;
+  int dimension() const { return 4 * 15; }
+  int joint_count() const { return 15; }
+  int frame_joint(int k) const { return k; }
+  std::string joint_name(int k) const { return tracker_joint_name(k); }
+  int joint_of(int d) const { return d < 45 ? d / 3 : d - 45; }
+  int group_of(int d) const { return d < 45 ? 0 : 1; }
+  JointMask compute(const FeatureWindow& w, float* out) const {
+    float tmp[30];
+    const JointMask valid = paper.compute(w, tmp);
+    for (int k = 0; k < 15; ++k) {
+      Eigen::Vector3d m = Eigen::Vector3d::Zero();
+      for (int t = 0; t < w.size(); ++t) m += w[t].position[std::size_t(k)] - 0.5 * (w[t].position[kLeftHip] + w[t].position[kRightHip]);
+      m /= std::max(1, w.size());
+      for (int c = 0; c < 3; ++c) out[3 * k + c] = float(m[c]);
+      out[45 + k] = tmp[15 + k];
+    }
+    return valid;
+  }
+};
+}  // namespace
+
+TEST_CASE("PaperRecogniser over another FeatureSet (vector features through the generic layout)", "[recognition][paper]") {
+  const MotionLabels labels = MotionLabels::paper();
+  const auto styles = paper_styles();
+  const int n = FeatureWindow::frames_for(256, 30);
+  using Rec = PaperRecogniser<float, MaskSearch<float>, VectorFeatures>;
+  auto rec = Rec::from_windows(labels, VectorFeatures(), training(styles, n));
+  REQUIRE(rec.dimension() == 60);
+  auto ex = PaperRecogniser<float, ExhaustiveSearch<float>, VectorFeatures>::from_windows(labels, VectorFeatures(), training(styles, n));
+  int correct = 0, total = 0;
+  Intention in, in2;
+  for (int i = 0; i < 9; ++i)
+    for (int f = 0; f < 20; ++f) {
+      const FeatureWindow w = window_at(styles[std::size_t(i)], (f + 0.5) / 5.0, n);
+      REQUIRE(rec.recognise(w, in).index == ex.recognise(w, in2).index);
+      correct += in.motion == i;
+      ++total;
+    }
+  WARN("synthetic performer, vector features through the paper's search: " << correct << " / " << total);
+  CHECK(correct > total / 2);
+}

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <algorithm>
 #include <random>
 
 using namespace puppetry;
@@ -286,4 +287,104 @@ TEST_CASE("Search edge cases: everything out of threshold, gate, NaN, dimensions
   bad.tau_p[0] = std::nanf("");
   CHECK_THROWS_AS(PaperModel<float>(std::vector<JointMask>{1, 1}, std::vector<JointMask>{0, 0}, bad), Error);
   CHECK_THROWS_AS(ExhaustiveSearch<float>(nullptr), Error);
+}
+
+namespace {
+// A random layout: each joint 0-3 dimensions in group 0 and in group 1 (at least one in all),
+// some global dimensions and a third group, all interleaved in random order.
+FeatureLayout random_layout(std::mt19937& rng, int J) {
+  std::vector<std::pair<int, int>> slots;
+  for (int k = 0; k < J; ++k) {
+    int np = std::uniform_int_distribution<int>(0, 3)(rng), nv = std::uniform_int_distribution<int>(0, 3)(rng);
+    if (np + nv == 0) np = 1;
+    for (int m = 0; m < np; ++m) slots.push_back({k, 0});
+    for (int m = 0; m < nv; ++m) slots.push_back({k, 1});
+    if (rng() % 4 == 0) slots.push_back({k, 2});
+  }
+  for (int m = 0; m < 3; ++m) slots.push_back({-1, 3});
+  std::shuffle(slots.begin(), slots.end(), rng);
+  FeatureLayout l;
+  l.dimension = static_cast<int>(slots.size());
+  l.joint_count = J;
+  for (auto [k, g] : slots) {
+    l.joint.push_back(k);
+    l.group.push_back(g);
+  }
+  return l;
+}
+}  // namespace
+
+TEST_CASE("Generic feature layouts: thresholds from windows, searches agree, training windows in threshold", "[recognition][search][property]") {
+  std::mt19937 rng(31337u);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  long queries = 0, non_dm = 0;
+  for (int db_i = 0; db_i < 60; ++db_i) {
+    const int J = std::uniform_int_distribution<int>(1, 16)(rng), I = std::uniform_int_distribution<int>(1, 8)(rng);
+    const FeatureLayout layout = random_layout(rng, J);
+    const int D = layout.dimension;
+    std::vector<std::vector<std::vector<float>>> windows(static_cast<std::size_t>(I));
+    std::vector<JointMask> active, constrained;
+    for (int i = 0; i < I; ++i) {
+      std::vector<float> centre(static_cast<std::size_t>(D));
+      for (float& c : centre) c = 2.0f * g(rng);
+      const int nw = std::uniform_int_distribution<int>(1, 30)(rng);
+      for (int w = 0; w < nw; ++w) {
+        std::vector<float> f(static_cast<std::size_t>(D));
+        for (int d = 0; d < D; ++d) f[std::size_t(d)] = centre[std::size_t(d)] + 0.3f * g(rng);
+        windows[std::size_t(i)].push_back(f);
+      }
+      JointMask a = 0;
+      const int want = std::uniform_int_distribution<int>(1, std::min(J, 8))(rng);
+      while (popcount_u32(a) < want) a |= JointMask(1) << std::uniform_int_distribution<int>(0, J - 1)(rng);
+      active.push_back(a);
+      constrained.push_back(u(rng) < 0.3f ? JointMask(1) << std::uniform_int_distribution<int>(0, J - 1)(rng) : 0);
+    }
+    const auto t = paper_thresholds<float>(layout, windows, 1.0, active);
+    REQUIRE(t.dimension() == D);
+    auto model = std::make_shared<const PaperModel<float>>(active, constrained, t);
+    ExhaustiveSearch<float> ex(model);
+    MaskSearch<float> ms(model);
+    // Every training window is within its own motion's thresholds on every active joint.
+    for (int i = 0; i < I; ++i)
+      for (const auto& f : windows[std::size_t(i)]) {
+        std::vector<float> ep(std::size_t(model->slots())), ev(ep.size());
+        std::vector<std::uint32_t> in(static_cast<std::size_t>(I));
+        model->prepare(f.data(), kAllJoints, ep.data(), ev.data(), in.data());
+        REQUIRE(in[std::size_t(i)] == (std::uint32_t(1) << popcount_u32(active[std::size_t(i)])) - 1u);
+      }
+    for (int qi = 0; qi < 400; ++qi) {
+      const auto& base = windows[std::size_t(rng() % I)];
+      std::vector<float> q = base[rng() % base.size()];
+      for (float& x : q) x += (qi % 3) * 0.2f * g(rng);
+      if (qi % 17 == 0) q[rng() % q.size()] = std::nanf("");
+      const JointMask still = u(rng) < 0.3f ? JointMask(rng()) : kAllJoints;
+      const SearchResult a = ex.run(q.data(), D, still), b = ms.run(q.data(), D, still);
+      REQUIRE(a.index == b.index);
+      REQUIRE(a.distance == b.distance);
+      non_dm += a.index != 0;
+      ++queries;
+    }
+    CHECK_THROWS_AS(ms.run(windows[0][0].data(), D + 1, kAllJoints), Error);
+  }
+  CHECK(queries == 24000);
+  CHECK(non_dm > 8000);
+  // The paper layout through the generic path gives the paper's thresholds exactly.
+  std::vector<std::vector<std::vector<float>>> w(3);
+  for (auto& m : w)
+    for (int n = 0; n < 10; ++n) {
+      std::vector<float> f(10);
+      for (float& x : f) x = g(rng);
+      m.push_back(f);
+    }
+  const auto a = paper_thresholds<float>(w, 5), b = paper_thresholds<float>(paper_layout(5), w);
+  CHECK(a.tau_p == b.tau_p);
+  CHECK(a.tau_v == b.tau_v);
+  CHECK(a.sigma_p == b.sigma_p);
+  CHECK(a.sigma_v == b.sigma_v);
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 5; ++k) {
+      CHECK(a.mean_p[a.at(i, k)] == b.mean[std::size_t(i * 10 + k)]);
+      CHECK(a.mean_v[a.at(i, k)] == b.mean[std::size_t(i * 10 + 5 + k)]);
+    }
 }
