@@ -152,7 +152,7 @@ html,body{margin:0;height:100%;background:#f4f5f7;font:13px/1.3 system-ui,-apple
 #top button{font:inherit;padding:3px 10px}
 #view{position:absolute;left:0;top:35px;width:100%;height:calc(100% - 155px);display:block;cursor:grab}
 #tl{position:absolute;left:0;bottom:0;width:100%;height:120px;display:block;background:#fff;border-top:1px solid #ddd;cursor:pointer}
-#status{position:absolute;right:8px;bottom:3px;color:#aaa;font-size:10px}
+#status{position:absolute;right:10px;bottom:30px;color:#aaa;font-size:10px}
 .sp{flex:1}
 </style></head><body>
 <div id="top"><b id="title">puppetry</b><span class="sub" id="subtitle"></span><span class="sp"></span>
