@@ -140,8 +140,6 @@ class Controller {
     state_.positions.resize(n);
     state_.weights.assign(n, 1.0);
     calib_frames_.reserve(static_cast<std::size_t>(std::max(1, opt_.auto_calibrate_frames)));
-    action_.E = &environment_;
-    action_.B = &objects_;
     environment_.ceilings.reserve(16);
   }
 
@@ -155,6 +153,8 @@ class Controller {
   const CharacterState& update(const TrackerFrame& f, double dt) {
     state_.events.clear();
     state_.time += dt;
+    action_.E = &environment_;  // (re)pointed here so a moved Controller stays valid
+    action_.B = &objects_;
     if (!calibrated_ && !auto_calibrate(f)) {
       finish_state(player_.pose(), Intention{});
       return state_;

@@ -5,4 +5,5 @@ puppetry_add_test(NAME test_controller SOURCES
   test_composer.cpp
   test_environment.cpp
   test_objects.cpp
-  test_alloc.cpp)
+  test_alloc.cpp
+  test_real_data.cpp)
