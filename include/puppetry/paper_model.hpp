@@ -98,6 +98,8 @@ class PaperModel {
       }
     }
     slot_offset_.push_back(static_cast<int>(slot_joint_.size()));
+    scalar_ = true;
+    for (std::size_t x = 0; x < slot_pn_.size(); ++x) scalar_ = scalar_ && slot_pn_[x] == 1 && slot_vn_[x] == 1;
     for (int k = 0; k < 32; ++k) body_part_[static_cast<std::size_t>(k)] = k < kTrackerJointCount ? body_part_of(k) : -1;
   }
 
@@ -130,6 +132,19 @@ class PaperModel {
     for (int i = 0; i < motions(); ++i) {
       const int b = slot_offset_[static_cast<std::size_t>(i)], e = slot_offset_[static_cast<std::size_t>(i) + 1];
       std::uint32_t in = 0;
+      if (scalar_) {  // one dimension per joint and group (PaperFeatures): the same arithmetic, unrolled
+        for (int s = b; s < e; ++s) {
+          const std::size_t x = static_cast<std::size_t>(s);
+          const std::size_t pb = static_cast<std::size_t>(slot_pd_[x]), vb = static_cast<std::size_t>(slot_vd_[x]);
+          const S ap = q[dim_[pb]] - dim_mean_[pb], av = q[dim_[vb]] - dim_mean_[vb];
+          e_p[x] = ap * ap;
+          e_v[x] = av * av;
+          if (std::abs(ap) <= tau_p_[x] && std::abs(av) <= tau_v_[x]) in |= std::uint32_t(1) << (s - b);
+        }
+        const bool gate = (constrained_[static_cast<std::size_t>(i)] & ~still) == 0;
+        in_rank[i] = gate ? in : 0u;
+        continue;
+      }
       for (int s = b; s < e; ++s) {
         const std::size_t x = static_cast<std::size_t>(s);
         const int pb = slot_pd_[x], vb = slot_vd_[x];
@@ -205,6 +220,7 @@ class PaperModel {
   std::vector<int> dim_;                                    // query dimensions read by the slots
   std::vector<S> dim_mean_;                                 // the motion's mean of each
   std::vector<S> tau_p_, tau_v_;
+  bool scalar_ = true;  // every slot has exactly one position and one velocity dimension
   std::array<int, 32> body_part_{};
 };
 
