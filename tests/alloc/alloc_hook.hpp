@@ -18,7 +18,7 @@ inline long long allocation_count() { return g_count.load(std::memory_order_rela
 inline void note() { g_count.fetch_add(1, std::memory_order_relaxed); }
 }  // namespace alloc_hook
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define ALLOC_HOOK_MALLOC 0
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || __has_feature(thread_sanitizer)

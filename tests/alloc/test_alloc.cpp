@@ -46,8 +46,8 @@ TEST_CASE("alloc hook: counts operator new, std::vector growth and malloc", "[al
           v.push_back(1.0);
         }) >= 1);
   CHECK(allocations_during([] { auto p = std::make_unique<double[]>(64); }) == 1);
-  CHECK(allocations_during([] { Eigen::VectorXd v = Eigen::VectorXd::Zero(64); (void)v; }) == 1);
 #if ALLOC_HOOK_MALLOC
+  CHECK(allocations_during([] { Eigen::VectorXd v = Eigen::VectorXd::Zero(64); (void)v; }) == 1);
   CHECK(allocations_during([] { std::free(std::malloc(32)); }) == 1);
 #else
   WARN("malloc interposition off (sanitizer build): Eigen's std::malloc allocations are not counted");
