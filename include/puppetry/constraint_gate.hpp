@@ -22,13 +22,13 @@ namespace puppetry {
 /// every joint reported still) when the input is itself translated locomotion, e.g. when
 /// evaluating on mocap clips, and say so in the evaluation.
 struct StillnessGate {
-  bool enabled = true;
+  bool enabled = false;            ///< a default-constructed gate is off (watches no joints)
   double max_displacement = 0.10;  ///< metres
   std::vector<int> frame_joints;   ///< frame joint of recogniser joint k (FeatureSet::frame_joint)
   JointMask watch = kAllJoints;    ///< joints to test (MotionLabels::all_constrained()); others report still
 
   StillnessGate() = default;
-  /// Over a feature set's joints (frame_joints from fs.frame_joint(k)).
+  /// Over a feature set's joints (frame_joints from fs.frame_joint(k)); on unless `on` is false.
   template <class FeatureSet>
   StillnessGate(const FeatureSet& fs, JointMask watched, double max_disp = 0.10, bool on = true)
       : enabled(on), max_displacement(max_disp), watch(watched) {
