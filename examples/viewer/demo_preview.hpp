@@ -6,6 +6,7 @@
 // It exercises the viewer end to end until the real puppet (examples/puppet/) drives it.
 #pragma once
 
+#include "figures.hpp"
 #include "viewer_html.hpp"
 
 #include <adapters/asf/asf.hpp>
@@ -28,46 +29,6 @@
 namespace puppetry {
 namespace viewer {
 
-/// One row of performer.tsv.
-struct TruthSegment {
-  double t0 = 0, t1 = 0;
-  std::string mode, motion, user_parts, note;
-};
-
-/// Reads performer.tsv (columns t0, t1, mode, motion, user_parts[, note]); throws puppetry::Error
-/// naming the file and line.
-inline std::vector<TruthSegment> read_truth(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw Error(path + ": cannot open");
-  std::vector<TruthSegment> v;
-  std::string line;
-  int n = 0;
-  while (std::getline(f, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (n == 1 || line.empty()) continue;
-    std::vector<std::string> c;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, '\t')) c.push_back(cell);
-    if (c.size() < 5) throw Error(path + ":" + std::to_string(n) + ": expected t0, t1, mode, motion, user_parts");
-    TruthSegment s;
-    try {
-      s.t0 = std::stod(c[0]);
-      s.t1 = std::stod(c[1]);
-    } catch (const std::exception&) {
-      throw Error(path + ":" + std::to_string(n) + ": t0 / t1 are not numbers");
-    }
-    s.mode = c[2];
-    s.motion = c[3];
-    s.user_parts = c[4];
-    if (c.size() > 5) s.note = c[5];
-    if (s.mode != "DM" && s.mode != "MC" && s.mode != "HC") throw Error(path + ":" + std::to_string(n) + ": mode '" + s.mode + "'");
-    v.push_back(s);
-  }
-  return v;
-}
-
 /// Everything in data/demo/, loaded.
 struct DemoMaterial {
   std::filesystem::path dir;
@@ -89,96 +50,6 @@ inline DemoMaterial load_demo_material(const std::filesystem::path& dir) {
   m.performer = recording::read_recording((dir / "performer.jsonl").string());
   m.truth = read_truth((dir / "performer.tsv").string());
   return m;
-}
-
-/// Body part of a CMU bone for drawing and blending (the bone drawn from its parent to it).
-inline int cmu_body_part(const std::string& n) {
-  if (n == "upperneck" || n == "head") return kBodyHead;
-  if (n == "root" || n == "lowerback" || n == "upperback" || n == "thorax" || n == "lowerneck") return kBodyTorso;
-  const bool l = n[0] == 'l', r = n[0] == 'r';
-  const std::string b = (l || r) ? n.substr(1) : n;
-  if (b == "clavicle" || b == "humerus" || b == "radius" || b == "wrist" || b == "hand" || b == "fingers" || b == "thumb")
-    return l ? kBodyLeftArm : kBodyRightArm;
-  if (b == "hipjoint" || b == "femur" || b == "tibia" || b == "foot" || b == "toes") return l ? kBodyLeftLeg : kBodyRightLeg;
-  return -1;
-}
-
-/// Body part mask from "right_arm,left_leg" ("-" = none).
-inline BodyPartMask parts_of(const std::string& s) {
-  BodyPartMask m = 0;
-  std::stringstream ss(s);
-  std::string p;
-  while (std::getline(ss, p, ',')) {
-    const int b = body_part_from_name(p);
-    if (b >= 0) m |= BodyPartMask(1u << b);
-  }
-  return m;
-}
-
-/// The performer's 15 TrackerJoints as a viewer figure.
-inline Figure tracker_figure(const std::vector<TrackerFrame>& frames, const std::string& label) {
-  Figure f;
-  f.label = label;
-  f.color = "#2f7fd8";
-  for (int j = 0; j < kTrackerJointCount; ++j) {
-    f.joints.push_back(tracker_joint_name(j));
-    f.parents.push_back(tracker_joint_parent(j));
-    f.parts.push_back(body_part_of(j));
-  }
-  // Root first (the viewer follows joint 0): reorder so the torso is joint 0.
-  std::vector<int> order = {kTorso};
-  for (int j = 0; j < kTrackerJointCount; ++j)
-    if (j != kTorso) order.push_back(j);
-  std::vector<int> pos(kTrackerJointCount);
-  for (int k = 0; k < kTrackerJointCount; ++k) pos[order[k]] = k;
-  Figure g;
-  g.label = f.label;
-  g.color = f.color;
-  for (int k = 0; k < kTrackerJointCount; ++k) {
-    const int j = order[k];
-    g.joints.push_back(f.joints[j]);
-    g.parents.push_back(f.parents[j] < 0 ? -1 : pos[f.parents[j]]);
-    g.parts.push_back(f.parts[j]);
-  }
-  for (const auto& fr : frames) {
-    std::vector<Eigen::Vector3d> p;
-    for (int k = 0; k < kTrackerJointCount; ++k) p.push_back(fr.position[order[k]]);
-    g.frames.push_back(std::move(p));
-  }
-  return g;
-}
-
-/// A character figure layout: its joints plus end points of the head, toes and fingers.
-inline Figure character_figure_layout(const Skeleton& s, const std::string& label) {
-  Figure f;
-  f.label = label;
-  f.color = "#e07b22";
-  f.follow = true;
-  for (int j = 0; j < s.size(); ++j) {
-    f.joints.push_back(s.names[j]);
-    f.parents.push_back(s.parents[j]);
-    f.parts.push_back(cmu_body_part(s.names[j]));
-  }
-  for (const char* n : {"head", "ltoes", "rtoes", "lfingers", "rfingers"}) {
-    const int j = s.find(n);
-    if (j < 0) continue;
-    f.joints.push_back(std::string(n) + "_end");
-    f.parents.push_back(j);
-    f.parts.push_back(cmu_body_part(n));
-  }
-  return f;
-}
-
-/// Appends one character frame (joint positions + end points) to a layout from character_figure_layout.
-inline void add_character_frame(Figure& f, const Skeleton& s, const Pose& pose) {
-  std::vector<Eigen::Vector3d> p(static_cast<std::size_t>(s.size()));
-  std::vector<Eigen::Quaterniond> q(static_cast<std::size_t>(s.size()));
-  forward_kinematics(s, pose, p.data(), q.data());
-  for (const char* n : {"head", "ltoes", "rtoes", "lfingers", "rfingers"}) {
-    const int j = s.find(n);
-    if (j >= 0) p.push_back(tip_position(s, j, p.data(), q.data()));
-  }
-  f.frames.push_back(std::move(p));
 }
 
 namespace detail {
@@ -221,7 +92,7 @@ inline ViewerData preview_viewer_data(const DemoMaterial& m, int frame_step = 1)
   d.title = "puppetry demo";
   d.subtitle = "preview: character driven by the ground-truth timeline (data/demo/performer.tsv)";
   d.labels_name = "ground truth";
-  for (int p = 0; p < kBodyPartCount; ++p) d.body_parts.push_back(body_part_name(p));
+  d.body_parts = body_part_names();
   const Skeleton& s = m.skeleton;
   std::map<std::string, std::vector<int>> clips_of;
   for (std::size_t i = 0; i < m.index.size(); ++i) clips_of[m.index[i].cls].push_back(static_cast<int>(i));
@@ -325,7 +196,7 @@ inline ViewerData clip_viewer_data(const Clip& c, const std::string& motion, int
   d.title = "puppetry clip " + c.name;
   d.subtitle = motion + ", " + std::to_string(c.frame_count()) + " frames at " + std::to_string(static_cast<int>(c.fps)) + " fps";
   d.labels_name = "clip";
-  for (int p = 0; p < kBodyPartCount; ++p) d.body_parts.push_back(body_part_name(p));
+  d.body_parts = body_part_names();
   d.performer = character_figure_layout(c.skeleton, "in place");
   d.performer.follow = false;
   d.performer.color = "#2f7fd8";

@@ -393,3 +393,28 @@ TEST_CASE("the viewer page is self-contained and renders both figures in headles
   CHECK(left > 300);
   CHECK(right > 300);
 }
+
+TEST_CASE("viewer helpers: labels from an Intention, timeline bands, safe embedding", "[demo][viewer]") {
+  const std::vector<std::string> names = author::demo_motion_names();
+  Intention in;
+  CHECK(viewer::label_of(in, names).mode == "DM");
+  CHECK(viewer::label_of(in, names).motion == "-");
+  CHECK(viewer::label_of(in, names).user_parts == "head,torso,left_arm,right_arm,left_leg,right_leg");
+  in.mode = Mode::HC;
+  in.motion = 1;
+  in.user_parts = BodyPartMask(1u << kBodyRightArm);
+  CHECK(viewer::label_of(in, names).motion == "walk_forward");
+  CHECK(viewer::label_of(in, names).user_parts == "right_arm");
+  in.mode = Mode::MC;
+  CHECK(viewer::label_of(in, names).user_parts == "-");
+  const std::vector<double> t = {0, 0.1, 0.2, 0.3};
+  const std::vector<viewer::FrameLabel> l = {{"MC", "idle", "-"}, {"MC", "idle", "-"}, {"DM", "-", "all"}, {"MC", "idle", "-"}};
+  const auto b = viewer::bands_of(t, l);
+  REQUIRE(b.size() == 3);
+  CHECK(b[0].t1 == Approx(0.2));
+  CHECK(b[2].t1 == Approx(0.4));
+  viewer::ViewerData d;
+  d.title = "</script><b>";
+  const std::string html = viewer::viewer_html(d);
+  CHECK(html.find("</script><b>") == std::string::npos);  // data cannot close the script element
+}
