@@ -15,7 +15,7 @@
 // Conversion (documented contract, tested in tests/io):
 //   * joints = the ASF root + every bone, in depth-first :hierarchy order (CMU: 31 joints), named
 //     as in the ASF ("root" for the root).
-//   * lengths: metres = value * metres_per_unit, metres_per_unit = 0.0254 / (:units length)
+//   * lengths: metres = value * metres_per_unit, metres_per_unit = 0.0254 / (:units length; 1 when absent)
 //     (Acclaim lengths are inches scaled by the `length` factor: CMU's `length 0.45` makes one
 //     unit 1/0.45 inch = 0.056444 m). Root translations in the AMC use the same factor.
 //   * rotation orders: an order string "ABC" (axis line, root axis) or a dof list "ra rb rc"
