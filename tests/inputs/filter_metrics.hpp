@@ -35,19 +35,6 @@ inline std::vector<puppetry::TrackerFrame> filtered(const std::vector<puppetry::
   return out;
 }
 
-/// Sum of squared frame-to-frame displacements over all joints, and the count, for frames
-/// with ids in [first, last].
-inline void jitter(const Track& t, const std::vector<puppetry::TrackerFrame>& v, int first, int last, double& sum,
-                   long& n) {
-  for (std::size_t k = 1; k < v.size(); ++k) {
-    if (t.ids[k - 1] < first || t.ids[k] > last) continue;
-    for (int j = 0; j < v[k].joint_count; ++j) {
-      sum += (v[k].position[j] - v[k - 1].position[j]).squaredNorm();
-      ++n;
-    }
-  }
-}
-
 /// Standing frames: outside every labelled range of the file and with the torso within `radius`
 /// of its mean over the frames within +-0.5 s (the performer stands still).
 inline std::vector<bool> standing(const Track& t, const std::vector<std::pair<int, int>>& labelled, double radius = 0.03) {
@@ -68,21 +55,6 @@ inline std::vector<bool> standing(const Track& t, const std::vector<std::pair<in
     st[k] = still;
   }
   return st;
-}
-
-/// Sum of squared frame-to-frame displacements over all joints for consecutive standing frames
-/// at most 0.5 s apart, and the count.
-/// `mask` selects joints (bit j), default all.
-inline void jitter_standing(const Track& t, const std::vector<bool>& st, const std::vector<puppetry::TrackerFrame>& v,
-                            double& sum, long& n, unsigned mask = ~0u) {
-  for (std::size_t k = 1; k < v.size(); ++k) {
-    if (!st[k - 1] || !st[k] || v[k].time - v[k - 1].time > 0.5) continue;
-    for (int j = 0; j < v[k].joint_count; ++j) {
-      if (!(mask & (1u << j))) continue;
-      sum += (v[k].position[j] - v[k - 1].position[j]).squaredNorm();
-      ++n;
-    }
-  }
 }
 
 /// Sum of squared second differences (p[k+1] - 2 p[k] + p[k-1], the high-frequency part) over

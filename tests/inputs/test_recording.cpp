@@ -65,6 +65,7 @@ TEST_CASE("recording: header has the documented shape", "[inputs][recording]") {
   const auto j = nlohmann::json::parse(s);
   CHECK(j["parents"].size() == 15);
   CHECK(j["rate"] == 30.0);
+  CHECK(s.find("\"rate\":30.0,") != std::string::npos);
   CHECK(j["floor"].size() == 4);
   CHECK(j["source"] == "test \"quoted\"");
 }
@@ -144,7 +145,7 @@ TEST_CASE("recording: non-finite coordinates are written as null and read as NaN
   f.position[2] = Eigen::Vector3d(std::nan(""), 1, 2);
   std::string s;
   frame_line(s, f);
-  CHECK(s.find("[null,1,2]") != std::string::npos);
+  CHECK(s.find("[null,1.0,2.0]") != std::string::npos);
   const auto path = write_text("nan.jsonl", kHeader15 + "\n" + s + "\n");
   RecordingSource src(path);
   TrackerFrame g;
@@ -173,23 +174,23 @@ TEST_CASE("recording: malformed files give errors naming file and line", "[input
   v2.replace(v2.find("\"version\":1"), 11, "\"version\":2");
   expect("version.jsonl", v2 + "\n" + f0 + "\n", "1", "unsupported version 2");
   std::string short_frame = f0;
-  short_frame.replace(short_frame.find("[0,0,0],"), 8, "");
+  short_frame.replace(short_frame.find("[0.0,0.0,0.0],"), 14, "");
   expect("count.jsonl", kHeader15 + "\n" + f0 + "\n" + short_frame + "\n", "3", "wrong joint count: 14 positions for 15 joints");
   std::string nonnum = f1;
-  nonnum.replace(nonnum.find("[0,0,0]"), 7, "[0,\"a\",0]");
+  nonnum.replace(nonnum.find("[0.0,0.0,0.0]"), 13, "[0,\"a\",0]");
   expect("nonnumeric.jsonl", kHeader15 + "\n" + f0 + "\n\n" + nonnum + "\n", "4", "not [x,y,z] of numbers");
   std::string not_t = f0;
   not_t.replace(not_t.find("\"t\""), 3, "\"time\"");
   expect("missing_t.jsonl", kHeader15 + "\n" + not_t + "\n", "2", "no \"t\"");
   expect("backwards.jsonl", kHeader15 + "\n" + f1 + "\n" + f0 + "\n", "3", "time goes backwards");
   std::string badc = f0;
-  badc.replace(badc.find("\"c\":[1"), 6, "\"c\":[2");
+  badc.replace(badc.find("\"c\":[1.0"), 8, "\"c\":[2.0");
   expect("conf.jsonl", kHeader15 + "\n" + badc + "\n", "2", "outside [0,1]");
   std::string no_joints = kHeader15;
   no_joints.replace(no_joints.find("\"joints\""), 8, "\"names\"");
   expect("nojoints.jsonl", no_joints + "\n", "1", "no \"joints\"");
   std::string bad_rate = kHeader15;
-  bad_rate.replace(bad_rate.find("\"rate\":30"), 9, "\"rate\":-1");
+  bad_rate.replace(bad_rate.find("\"rate\":30.0"), 11, "\"rate\":-1.0");
   expect("rate.jsonl", bad_rate + "\n", "1", "rate");
 }
 

@@ -73,6 +73,13 @@ struct Header {
 };
 
 namespace detail {
+// Shortest round-trip text; integral values get ".0" so every number reads as a real ("30.0").
+inline void append_number(std::string& s, const char* b, const char* e) {
+  s.append(b, e);
+  for (const char* p = b; p < e; ++p)
+    if (*p == '.' || *p == 'e' || *p == 'E') return;
+  s += ".0";
+}
 inline void put(std::string& s, double v) {
   if (!std::isfinite(v)) {
     s += "null";
@@ -80,7 +87,7 @@ inline void put(std::string& s, double v) {
   }
   char buf[64];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
+  append_number(s, buf, r.ptr);
 }
 inline void put(std::string& s, float v) {
   if (!std::isfinite(v)) {
@@ -89,7 +96,7 @@ inline void put(std::string& s, float v) {
   }
   char buf[64];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
+  append_number(s, buf, r.ptr);
 }
 inline void put_string(std::string& s, const std::string& v) { s += nlohmann::json(v).dump(); }
 }  // namespace detail
@@ -97,14 +104,8 @@ inline void put_string(std::string& s, const std::string& v) { s += nlohmann::js
 /// The header as its JSON line (no newline).
 inline std::string header_line(const Header& h) {
   nlohmann::json j;
-  j["format"] = kFormatName;
-  j["version"] = kVersion;
-  j["joint_set"] = h.joints.name;
   j["joints"] = h.joints.joints;
   j["parents"] = h.joints.parents;
-  j["rate"] = h.rate;
-  j["source"] = h.source;
-  if (h.has_floor) j["floor"] = {h.floor[0], h.floor[1], h.floor[2], h.floor[3]};
   // Keep the documented key order (nlohmann sorts keys; write by hand instead).
   std::string s = "{\"format\":\"puppetry-recording\",\"version\":1,\"joint_set\":";
   detail::put_string(s, h.joints.name);
