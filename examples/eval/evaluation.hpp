@@ -70,7 +70,7 @@ struct Options {
 struct LoadedData {
   MotionDatabase<HeadingFeatures> db;
   std::vector<std::uint8_t> clip_train, clip_test;
-  LoadedData() : db(paper_motions(), HeadingFeatures(2)) {}
+  LoadedData() : db(paper_motions(), HeadingFeatures(RecogniserConfig{}.parts)) {}
 };
 
 /// Reads index files and their clips (each subject's ASF once). Errors name the index and line,
@@ -378,6 +378,124 @@ inline Scores evaluate(LoadedData& data, const Options& opt) {
   if (opt.progress) std::fprintf(stderr, "\r%-100s\r", "");
   s.untrained_classes.assign(untrained.begin(), untrained.end());
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+}  // namespace puppetry::eval
+
+namespace puppetry::eval {
+
+/// Family of a motion for choosing hybrid donors: idle, walk, run, jump.
+inline int motion_family(const std::string& m) {
+  if (m.rfind("walk", 0) == 0) return 1;
+  if (m.rfind("run", 0) == 0) return 2;
+  if (m.rfind("jump", 0) == 0) return 3;
+  return 0;
+}
+
+/// Results of the hybrid-window experiment.
+struct HybridScores {
+  long windows = 0;
+  long hc_with_part = 0;   ///< HC, and the replaced part is performer-driven
+  long exactly_part = 0;   ///< ... and it is the only performer-driven part
+  long dm = 0, mc = 0;
+  long host_motion = 0;    ///< the recognised motion is still the host's
+  double hc_share() const { return windows ? double(hc_with_part) / windows : 0.0; }
+};
+
+/// Replaces body part `part` of frames[first..last] of clip `host` by the same part of clip
+/// `donor` (frames donor_first..), in the root's heading frame, into `out`.
+inline void make_hybrid(const DatabaseClip& host, int first, int last, const DatabaseClip& donor, int donor_first, int part,
+                        std::vector<TrackerFrame>& out) {
+  out.clear();
+  const JointMask joints = body_part_joints(part);
+  for (int t = first; t <= last; ++t) {
+    TrackerFrame h = host.frames[static_cast<std::size_t>(t)];
+    const TrackerFrame& d = donor.frames[static_cast<std::size_t>(donor_first + (t - first))];
+    const double yh = HeadingFeatures::heading_yaw(h), yd = HeadingFeatures::heading_yaw(d);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(yh - yd, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector3d hr = h.position[kTorso], dr = d.position[kTorso];
+    for (int j = 0; j < kTrackerJointCount; ++j)
+      if (joints & (JointMask(1) << j)) h.position[j] = hr + R * (d.position[j] - dr);
+    out.push_back(h);
+  }
+}
+
+/// Hybrid windows from real clips: for `samples` labelled host windows (evenly spread), body part
+/// `part` is replaced by the same part of a window of another clip whose motion is of another
+/// family (idle / walk / run / jump); the recogniser is trained without the host's and the
+/// donor's clips. Counts HC with that part performer-driven.
+inline HybridScores evaluate_hybrid(LoadedData& data, const RecogniserConfig& cfg, int part, int samples, unsigned seed = 1) {
+  auto& db = data.db;
+  const int W = FeatureWindow::frames_for(cfg.window_ms, db.rate);
+  if (db.features.parts != cfg.parts) {
+    db.features = HeadingFeatures(cfg.parts, db.rate);
+    db.window_frames = 0;
+  }
+  if (db.window_frames != W) db.build_windows(W);
+  std::vector<int> hosts;
+  for (int w = 0; w < static_cast<int>(db.windows.size()); ++w)
+    if (db.windows[static_cast<std::size_t>(w)].label >= 0) hosts.push_back(w);
+  HybridScores s;
+  if (hosts.empty()) return s;
+  unsigned rng = seed * 2654435761u + 12345u;
+  auto next = [&]() { rng = rng * 1664525u + 1013904223u; return rng >> 8; };
+  std::vector<TrackerFrame> frames;
+  std::vector<double> raw(static_cast<std::size_t>(db.features.dims()));
+  // One donor clip per host clip (another family), one model per host clip trained without both.
+  const int C = static_cast<int>(db.clips.size());
+  std::vector<std::vector<int>> by_clip(static_cast<std::size_t>(C));
+  for (int w : hosts) by_clip[static_cast<std::size_t>(db.windows[static_cast<std::size_t>(w)].clip)].push_back(w);
+  int host_clips = 0;
+  for (const auto& v : by_clip) host_clips += v.empty() ? 0 : 1;
+  const int per_clip = std::max(1, (samples + host_clips - 1) / host_clips);
+  for (int c = 0; c < C; ++c) {
+    const auto& hw = by_clip[static_cast<std::size_t>(c)];
+    if (hw.empty()) continue;
+    std::vector<int> donors;
+    for (int tries = 0; tries < 4000 && static_cast<int>(donors.size()) < per_clip; ++tries) {
+      const int x = hosts[next() % hosts.size()];
+      const WindowInfo& d = db.windows[static_cast<std::size_t>(x)];
+      if (d.clip == c) continue;
+      if (!donors.empty() && d.clip != db.windows[static_cast<std::size_t>(donors[0])].clip) continue;
+      donors.push_back(x);
+    }
+    // hosts of this clip whose family differs from the donor clip's windows
+    std::vector<int> train;
+    const int donor_clip = donors.empty() ? -1 : db.windows[static_cast<std::size_t>(donors[0])].clip;
+    for (int w = 0; w < static_cast<int>(db.windows.size()); ++w) {
+      const WindowInfo& x = db.windows[static_cast<std::size_t>(w)];
+      if (x.label >= 0 && x.clip != c && x.clip != donor_clip) train.push_back(w);
+    }
+    if (train.empty()) continue;
+    auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, train, cfg));
+    Recogniser<> rec(model);
+    const double step = double(hw.size()) / per_clip;
+    for (int i = 0; i < per_clip && i < static_cast<int>(donors.size()); ++i) {
+      const WindowInfo& h = db.windows[static_cast<std::size_t>(hw[static_cast<std::size_t>(i * step)])];
+      // a donor window of another family from the donor clip
+      int donor = -1;
+      const int fam = motion_family(db.motions[static_cast<std::size_t>(h.label)]);
+      for (int w : hosts) {
+        const WindowInfo& d = db.windows[static_cast<std::size_t>(w)];
+        if (d.clip == donor_clip && motion_family(db.motions[static_cast<std::size_t>(d.label)]) != fam && (next() % 4 == 0 || donor < 0)) donor = w;
+      }
+      if (donor < 0) continue;
+      const WindowInfo& d = db.windows[static_cast<std::size_t>(donor)];
+      make_hybrid(db.clips[static_cast<std::size_t>(h.clip)], h.first, h.last, db.clips[static_cast<std::size_t>(d.clip)], d.first, part, frames);
+      db.features.compute_range([&](int t) -> const TrackerFrame& { return frames[static_cast<std::size_t>(t)]; }, W, db.rate, raw.data());
+      Intention it;
+      rec.recognise(raw.data(), it);
+      ++s.windows;
+      if (it.mode == Mode::DM) ++s.dm;
+      if (it.mode == Mode::MC) ++s.mc;
+      if (it.motion == h.label) ++s.host_motion;
+      if (it.mode == Mode::HC && (it.user_parts & (1u << part))) {
+        ++s.hc_with_part;
+        if (it.user_parts == BodyPartMask(1u << part)) ++s.exactly_part;
+      }
+    }
+  }
   return s;
 }
 

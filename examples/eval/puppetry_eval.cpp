@@ -35,6 +35,7 @@ const char* kUsage =
     "  --max-folds N        evaluate an even spread of N folds only\n"
     "  default recogniser levers: --k N --pca N --root-weight W --parts P --balance B --percentile Q\n"
     "    --slack S --dm-parts N --part-candidates N --per-dim-scale --calibrate subject|clip|window\n"
+    "  --hybrid N           hybrid-window experiment: N windows per body part with that part replaced\n"
     "  --quiet              no progress on stderr\n";
 
 [[noreturn]] void usage_error(const std::string& msg) {
@@ -168,6 +169,7 @@ int main(int argc, char** argv) {
     bool json = false, window_set = false;
     std::string svg, labels_path, search = "", features = "heading", mode = "default";
     std::vector<double> sweep;
+    int hybrid = 0;
     for (int a = 1; a < argc; ++a) {
       const std::string o = argv[a];
       auto val = [&]() -> std::string {
@@ -192,6 +194,9 @@ int main(int argc, char** argv) {
       else if (o == "--k") opt.config.k = parse_int(o, val());
       else if (o == "--pca") opt.config.pca_dims = parse_int(o, val());
       else if (o == "--root-weight") opt.config.root_weight = parse_double(o, val());
+      else if (o == "--vspeed-weight") opt.config.vspeed_weight = parse_double(o, val());
+      else if (o == "--speed-weight") opt.config.speed_weight = parse_double(o, val());
+      else if (o == "--no-local-scale") opt.config.local_scale = false;
       else if (o == "--parts") opt.config.parts = parse_int(o, val());
       else if (o == "--balance") opt.config.balance = parse_double(o, val());
       else if (o == "--percentile") opt.config.percentile = parse_double(o, val());
@@ -205,7 +210,8 @@ int main(int argc, char** argv) {
         else if (c == "clip") opt.config.calibrate = RecogniserConfig::kAcrossClip;
         else if (c == "window") opt.config.calibrate = RecogniserConfig::kAcrossWindow;
         else usage_error("--calibrate: subject, clip or window");
-      } else if (o == "--quiet") opt.progress = false;
+      } else if (o == "--hybrid") hybrid = parse_int(o, val());
+      else if (o == "--quiet") opt.progress = false;
       else if (o == "--help" || o == "-h") { std::printf("%s", kUsage); return 0; }
       else usage_error("unknown option " + o);
     }
@@ -244,6 +250,21 @@ int main(int argc, char** argv) {
       }
     }
 
+    if (hybrid > 0) {
+      nlohmann::json arr = nlohmann::json::object();
+      if (!json) std::printf("hybrid windows (one body part replaced by another motion family's, trained without both clips), window %.0f ms\n%-10s %6s %10s %10s %6s %6s %10s\n",
+                             opt.config.window_ms, "part", "n", "HC+part", "only part", "DM", "MC", "host motion");
+      for (int p = 0; p < kBodyPartCount; ++p) {
+        const auto h = eval::evaluate_hybrid(data, opt.config, p, hybrid);
+        const double n = h.windows ? double(h.windows) : 1.0;
+        if (json) arr[body_part_name(p)] = {{"windows", h.windows}, {"hc_with_part", h.hc_with_part / n}, {"only_part", h.exactly_part / n},
+                                            {"dm", h.dm / n}, {"mc", h.mc / n}, {"host_motion", h.host_motion / n}};
+        else std::printf("%-10s %6ld %10s %10s %6s %6s %10s\n", body_part_name(p), h.windows, pct(h.hc_with_part / n).c_str(),
+                         pct(h.exactly_part / n).c_str(), pct(h.dm / n).c_str(), pct(h.mc / n).c_str(), pct(h.host_motion / n).c_str());
+      }
+      if (json) std::cout << arr.dump(2) << "\n";
+      return 0;
+    }
     if (!sweep.empty()) {
       nlohmann::json arr = nlohmann::json::array();
       if (!json) std::printf("%-9s %7s %9s %9s %9s %7s %8s\n", "window_ms", "frames", "accuracy", "mean_cls", "trained", "DM", "windows");

@@ -19,10 +19,10 @@
 namespace puppetry {
 
 /// Feature blocks (one standardisation scale and one weight per block, DESIGN.md item 6).
-enum HeadingBlock : int { kBlockPosition = 0, kBlockVelocity, kBlockYawRate, kBlockVertical, kHeadingBlockCount };
+enum HeadingBlock : int { kBlockPosition = 0, kBlockVelocity, kBlockYawRate, kBlockVertical, kBlockVerticalSpeed, kBlockSpeed, kHeadingBlockCount };
 
 inline const char* heading_block_name(int b) {
-  static const char* const n[kHeadingBlockCount] = {"position", "velocity", "yaw_rate", "vertical_velocity"};
+  static const char* const n[kHeadingBlockCount] = {"position", "velocity", "yaw_rate", "vertical_velocity", "vertical_speed", "speed"};
   return (b >= 0 && b < kHeadingBlockCount) ? n[b] : "?";
 }
 
@@ -37,6 +37,8 @@ inline const char* heading_block_name(int b) {
 ///   [P x 14 joints x 3]  mean velocity relative to the root, m/s       (block velocity)
 ///   [P]                  mean root yaw rate, rad/s (+ = turning left)  (block yaw_rate)
 ///   [P]                  mean root vertical velocity, m/s              (block vertical_velocity)
+///   [P]                  mean |root vertical velocity|, m/s            (block vertical_speed)
+///   [P x 14 joints]      mean speed |v_j - v_root|, m/s (paper Eq. 2)  (block speed)
 /// No feature uses the root's horizontal translation: a performer mimics locomotion in place.
 /// compute() does not allocate.
 struct HeadingFeatures {
@@ -54,7 +56,7 @@ struct HeadingFeatures {
 
   static const char* name() { return "heading"; }
 
-  int dims() const { return parts * (2 * kJoints * 3 + 2); }
+  int dims() const { return parts * (2 * kJoints * 3 + 3 + kJoints); }
 
   // --- FeatureSet concept (features.hpp): recogniser joint k = TrackerJoint k
   int dimension() const { return dims(); }
@@ -64,6 +66,8 @@ struct HeadingFeatures {
   /// TrackerJoint of dimension d, or -1 for the root terms (yaw rate, vertical velocity).
   int joint_of(int d) const {
     const int pj = parts * kJoints * 3;
+    const int sp = 2 * pj + 3 * parts;  // first speed dim
+    if (d >= sp) return joint_of_slot((d - sp) % kJoints);
     if (d >= 2 * pj) return -1;
     return joint_of_slot((d % pj) % (kJoints * 3) / 3);
   }
@@ -113,7 +117,9 @@ struct HeadingFeatures {
     if (d < pj) return kBlockPosition;
     if (d < 2 * pj) return kBlockVelocity;
     if (d < 2 * pj + parts) return kBlockYawRate;
-    return kBlockVertical;
+    if (d < 2 * pj + 2 * parts) return kBlockVertical;
+    if (d < 2 * pj + 3 * parts) return kBlockVerticalSpeed;
+    return kBlockSpeed;
   }
 
   /// Body part of feature dimension d (the root terms belong to the torso part).
@@ -150,6 +156,8 @@ struct HeadingFeatures {
     double* vel = out + pj;
     double* yaw = out + 2 * pj;
     double* vert = yaw + parts;
+    double* vspeed = vert + parts;
+    double* speed = vspeed + parts;
     const double nominal_dt = rate_hz > 0 ? 1.0 / rate_hz : 1.0 / 30.0;
 
     // positions: frames 0..n-1 in P runs
@@ -193,12 +201,14 @@ struct HeadingFeatures {
           const int j = joint_of_slot(k);
           const Eigen::Vector3d v = ((f1.position[j] - r1) - (f0.position[j] - r0)) / dt;
           double* o = vel + (c * kJoints + k) * 3;
+          speed[c * kJoints + k] += inv * v.norm();
           o[0] += inv * (cs * v.x() - sn * v.z());
           o[1] += inv * v.y();
           o[2] += inv * (sn * v.x() + cs * v.z());
         }
         yaw[c] += inv * wrap_angle(psi1 - psi0) / dt;
         vert[c] += inv * (r1.y() - r0.y()) / dt;
+        vspeed[c] += inv * std::abs(r1.y() - r0.y()) / dt;
       }
     }
   }

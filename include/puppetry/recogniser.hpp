@@ -28,20 +28,25 @@ namespace puppetry {
 /// (docs/readme/35-reproducing-the-paper.md says how each was measured).
 struct RecogniserConfig {
   double window_ms = 512.0;    ///< window length (the lever that mattered most)
-  int parts = 2;               ///< HeadingFeatures sub-windows
-  double root_weight = 5.0;    ///< weight of the yaw-rate and vertical-velocity blocks
+  int parts = 1;               ///< HeadingFeatures sub-windows
+  double root_weight = 10.0;   ///< weight of the yaw-rate and vertical-velocity blocks
+  double vspeed_weight = 10.0; ///< weight of the vertical-speed block (mean |v_y| of the root)
+  double speed_weight = 2.0;   ///< weight of the per-joint speed block (paper Eq. 2 magnitudes)
   bool per_block_scale = true; ///< one standard deviation per feature block (else per dimension)
   int pca_dims = 16;           ///< PCA dimensions of the search space (<= 0: none)
   int k = 9;                   ///< neighbours voting
-  double balance = 1.0;        ///< vote weight (n_max / n_class)^balance; 0 = plain majority
+  double balance = 0.5;        ///< vote weight (n_max / n_class)^balance; 0 = plain majority
   int part_candidates = 8;     ///< nearest windows of the recognised motion the body parts are compared with
-  double percentile = 0.99;    ///< threshold = this quantile of calibration per-part distances
+  double percentile = 0.95;    ///< threshold = this quantile of calibration per-part distances
   double slack = 1.0;          ///< thresholds multiplied by this
-  int dm_out_parts = 4;        ///< DM when at least this many of the 6 body parts are out of threshold
+  int dm_out_parts = 5;        ///< DM when at least this many of the 6 body parts are out of threshold
   /// Calibration neighbours come from another subject (when the motion has two in training),
   /// else another clip, else a non-overlapping window of the same clip.
   enum Calibrate { kAcrossSubject = 0, kAcrossClip = 1, kAcrossWindow = 2 } calibrate = kAcrossSubject;
   int max_calibration_windows = 3000;  ///< calibration subsample (evenly strided)
+  /// Per-part thresholds relative to each matched window's own spread (its distance to the
+  /// nearest windows of its motion from another subject), rather than one per motion and part.
+  bool local_scale = false;
   int search_every = 1;        ///< search every n-th frame (1 = every frame); in between the last result holds
 
   void validate() const {
@@ -73,11 +78,22 @@ struct RecogniserModel {
   std::vector<float> time;
   std::vector<int> class_begin, class_end;  ///< column range of each motion in Y / Z
   std::vector<double> vote_weight;          ///< per motion
-  Eigen::MatrixXd threshold;                ///< motions x kBodyPartCount, squared distances
+  Eigen::MatrixXd threshold;                ///< motions x kBodyPartCount (squared distance, or ratio with local_scale)
+  Eigen::MatrixXd local;                    ///< kBodyPartCount x n: each window's local part scale (local_scale)
   std::vector<std::vector<int>> part_dims;  ///< per body part, its dims in Z
   std::vector<std::string> clip_names;
 
   int size() const { return static_cast<int>(label.size()); }
+  /// Squared distance over body part p between standardised vector z and column i of Z.
+  double part_distance(int p, const float* z, int i) const {
+    double s = 0;
+    const float* col = Z.col(i).data();
+    for (int d : part_dims[static_cast<std::size_t>(p)]) {
+      const double t = double(z[d]) - col[d];
+      s += t * t;
+    }
+    return s;
+  }
   int motion_count() const { return static_cast<int>(motions.size()); }
 };
 
@@ -161,7 +177,7 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
   const int D = db.features.dims();
   std::vector<int> block_of(static_cast<std::size_t>(D));
   for (int d = 0; d < D; ++d) block_of[d] = db.features.block_of(d);
-  std::vector<double> w = {1.0, 1.0, cfg.root_weight, cfg.root_weight};
+  std::vector<double> w = {1.0, 1.0, cfg.root_weight, cfg.root_weight, cfg.vspeed_weight, cfg.speed_weight};
   M.space.fit(db.raw, cols, block_of, w, cfg.per_block_scale, cfg.pca_dims);
   const int n = static_cast<int>(cols.size());
   M.Z.resize(D, n);
@@ -196,6 +212,7 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
 
   // --- calibration of the per-part thresholds
   M.threshold = Eigen::MatrixXd::Constant(I, kBodyPartCount, std::numeric_limits<double>::infinity());
+  M.local = Eigen::MatrixXd::Ones(kBodyPartCount, n);
   const int stride = std::max(1, (n + cfg.max_calibration_windows - 1) / cfg.max_calibration_windows);
   Eigen::VectorXf dist;
   std::vector<int> cand_i(static_cast<std::size_t>(cfg.part_candidates));
@@ -212,8 +229,11 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
     if (level == RecogniserConfig::kAcrossSubject && subjects_c.size() < 2) level = RecogniserConfig::kAcrossClip;
     if (level == RecogniserConfig::kAcrossClip && clips_c.size() < 2) level = RecogniserConfig::kAcrossWindow;
     std::vector<std::vector<double>> samples(kBodyPartCount);
+    const int step = cfg.local_scale ? 1 : stride;
+    std::vector<std::vector<int>> cands(static_cast<std::size_t>(e - b));
+    std::vector<std::array<double, kBodyPartCount>> part_d;  // per candidate
     dist.resize(e - b);
-    for (int i = b; i < e; i += stride) {
+    for (int i = b; i < e; i += step) {
       const auto yi = M.Y.col(i);
       dist = (M.Y.middleCols(b, e - b).colwise() - yi).colwise().squaredNorm().transpose();
       for (int j = b; j < e; ++j) {
@@ -238,17 +258,32 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
         }
       }
       if (found == 0) continue;
+      cands[static_cast<std::size_t>(i - b)].assign(cand_i.begin(), cand_i.begin() + found);
       for (int p = 0; p < kBodyPartCount; ++p) {
         double best = std::numeric_limits<double>::infinity();
-        for (int a = 0; a < found; ++a) {
-          double s = 0;
-          for (int d : M.part_dims[p]) {
-            const double t = double(M.Z(d, i)) - M.Z(d, cand_i[a]);
-            s += t * t;
-          }
-          best = std::min(best, s);
+        for (int a = 0; a < found; ++a) best = std::min(best, M.part_distance(p, M.Z.col(i).data(), cand_i[a]));
+        M.local(p, i) = best;
+        if (!cfg.local_scale && (i - b) % stride == 0) samples[p].push_back(best);
+      }
+    }
+    if (cfg.local_scale) {
+      // local scale of every window: its own cross-subject part distance, floored at the
+      // motion's 20th percentile; the threshold is a quantile of distance / local scale.
+      for (int p = 0; p < kBodyPartCount; ++p) {
+        std::vector<double> v;
+        for (int i = b; i < e; ++i)
+          if (!cands[static_cast<std::size_t>(i - b)].empty()) v.push_back(M.local(p, i));
+        const double floor_p = std::max(1e-9, detail::quantile(v, 0.2));
+        for (int i = b; i < e; ++i) M.local(p, i) = std::max(floor_p, cands[static_cast<std::size_t>(i - b)].empty() ? floor_p : M.local(p, i));
+      }
+      for (int i = b; i < e; i += stride) {
+        const auto& ci = cands[static_cast<std::size_t>(i - b)];
+        if (ci.empty()) continue;
+        for (int p = 0; p < kBodyPartCount; ++p) {
+          double best = std::numeric_limits<double>::infinity();
+          for (int j : ci) best = std::min(best, M.part_distance(p, M.Z.col(i).data(), j) / M.local(p, j));
+          samples[p].push_back(best);
         }
-        samples[p].push_back(best);
       }
     }
     for (int p = 0; p < kBodyPartCount; ++p)
@@ -359,13 +394,8 @@ class Recogniser {
     for (int p = 0; p < kBodyPartCount; ++p) {
       double best = std::numeric_limits<double>::infinity();
       for (int a = 0; a < kc; ++a) {
-        double s = 0;
-        const float* col = M.Z.col(idx_[a]).data();
-        for (int d : M.part_dims[p]) {
-          const double t = double(z_[d]) - col[d];
-          s += t * t;
-        }
-        best = std::min(best, s);
+        const double d = M.part_distance(p, z_.data(), idx_[a]);
+        best = std::min(best, M.config.local_scale ? d / M.local(p, idx_[a]) : d);
       }
       part_distance_[p] = best;
       if (best > M.threshold(motion, p)) {
