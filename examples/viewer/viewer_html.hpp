@@ -173,6 +173,11 @@ window.onerror = function (msg, src, line) { statusEl.textContent = "error: " + 
 (function () {
   var D = JSON.parse(document.getElementById("data").textContent);
   var T = D.times, N = T.length;
+  [D.performer, D.character].forEach(function (fig) {
+    var sx = 0, sz = 0, n = 0;
+    for (var k = 0; k < fig.frames.length; ++k) { sx += fig.frames[k][0]; sz += fig.frames[k][2]; ++n; }
+    fig.home = n ? [sx / n, 0, sz / n] : [0, 0, 0];
+  });
   var MODE_COL = { DM: "#d9534f", MC: "#3b7dd8", HC: "#8e44ad" };
   var view = document.getElementById("view"), tl = document.getElementById("tl");
   var vc = view.getContext("2d"), tc = tl.getContext("2d");
@@ -229,15 +234,18 @@ window.onerror = function (msg, src, line) { statusEl.textContent = "error: " + 
     ctx.save(); ctx.beginPath(); ctx.rect(x0, 0, w, h); ctx.clip(); ctx.translate(x0, 0);
     ctx.fillStyle = "#fbfbfc"; ctx.fillRect(0, 0, w, h);
     var root = N ? jointPos(fig, k, 0) : [0, 1, 0];
-    var target = followBox.checked || !fig.follow ? [fig.follow ? root[0] : 0, 0.9, fig.follow ? root[2] : 0] : [0, 0.9, 0];
+    // Followed figures keep their root in view; others (and all with "camera follows" off) are
+    // framed around the mean of their root over the whole take.
+    var target = fig.follow && followBox.checked ? [root[0], 0.9, root[2]] : [fig.home[0], 0.9, fig.home[2]];
     var P = camera(target, w, h);
     // Floor grid, snapped to the world so travel is visible.
-    var gx = Math.round(target[0] * 2) / 2, gz = Math.round(target[2] * 2) / 2, R = 6;
+    var R = Math.max(6, Math.ceil(dist * 1.6)), sp = R > 12 ? 1 : 0.5;
+    var gx = Math.round(target[0] / sp) * sp, gz = Math.round(target[2] / sp) * sp;
     ctx.lineWidth = 1;
-    for (var i = -R; i <= R; i += 0.5) {
-      ctx.strokeStyle = (Math.round((gx + i) * 2) % 4 === 0) ? "#c3c8d0" : "#e2e5e9";
+    for (var i = -R; i <= R; i += sp) {
+      ctx.strokeStyle = (Math.round(gx + i) % 2 === 0 && Math.abs(gx + i - Math.round(gx + i)) < 1e-6) ? "#c3c8d0" : "#e2e5e9";
       line(ctx, P([gx + i, 0, gz - R]), P([gx + i, 0, gz + R]));
-      ctx.strokeStyle = (Math.round((gz + i) * 2) % 4 === 0) ? "#c3c8d0" : "#e2e5e9";
+      ctx.strokeStyle = (Math.round(gz + i) % 2 === 0 && Math.abs(gz + i - Math.round(gz + i)) < 1e-6) ? "#c3c8d0" : "#e2e5e9";
       line(ctx, P([gx - R, 0, gz + i]), P([gx + R, 0, gz + i]));
     }
     // World axes at the origin (x red, z blue).
