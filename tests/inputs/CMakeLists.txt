@@ -18,20 +18,20 @@ if(TARGET puppetry-openni-check)
     add_test(NAME openni_check_no_device
              COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${_check}" -DEXPECT_RC=3
                      "-DEXPECT_MESSAGE=puppetry-openni-check: no OpenNI2 device found"
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
   endif()
   add_test(NAME openni_check_missing_oni
            COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${_check};--oni;${CMAKE_CURRENT_BINARY_DIR}/missing.oni" -DEXPECT_RC=3
                    "-DEXPECT_MESSAGE=cannot open recording '[^']*missing.oni': file not found"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
   add_test(NAME openni_check_not_an_oni
            COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${_check};--oni;${_junk}" -DEXPECT_RC=3
                    "-DEXPECT_MESSAGE=cannot open recording '[^']*not_a_recording.oni'"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
   add_test(NAME openni_check_bad_argument
            COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${_check};--bogus" -DEXPECT_RC=1
                    "-DEXPECT_MESSAGE=unknown argument '--bogus'"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
   set_tests_properties(openni_check_missing_oni openni_check_not_an_oni openni_check_bad_argument
                        PROPERTIES TIMEOUT 60)
 endif()
@@ -45,3 +45,21 @@ endif()
 
 # Zero allocation on the runtime input path (a counting global allocator: its own executable).
 puppetry_add_test(NAME test_inputs_alloc SOURCES test_inputs_alloc.cpp)
+
+# puppetry-record on a real UTKinect file (skipped without the data): 30 Hz tracker15 recording.
+if(TARGET puppetry-record AND EXISTS ${PUPPETRY_DEFAULT_DATA}/kinect/utkinect_action3d/joints_s03_e01.txt)
+  set(_rec ${CMAKE_CURRENT_BINARY_DIR}/utkinect_s03.jsonl)
+  add_test(NAME puppetry_record_utkinect
+           COMMAND ${CMAKE_COMMAND}
+                   "-DCOMMAND=$<TARGET_FILE:puppetry-record>;utkinect;${PUPPETRY_DEFAULT_DATA}/kinect/utkinect_action3d/joints_s03_e01.txt;${_rec};--tracker15;--rate;30"
+                   -DEXPECT_RC=0 "-DEXPECT_MESSAGE=: 3563 frames" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+  add_test(NAME puppetry_record_info
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:puppetry-record>;info;${_rec}" -DEXPECT_RC=0
+                   "-DEXPECT_MESSAGE=joint_set: tracker15 \\(15 joints\\).*frames: 3563.*largest step: 7.933 s"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+  set_tests_properties(puppetry_record_info PROPERTIES DEPENDS puppetry_record_utkinect)
+  add_test(NAME puppetry_record_bad_file
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:puppetry-record>;info;${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt"
+                   -DEXPECT_RC=2 "-DEXPECT_MESSAGE=CMakeLists.txt:1: bad JSON"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+endif()

@@ -1,5 +1,5 @@
-# Runs COMMAND (a ;-list) and checks it fails with exit status EXPECT_RC and prints a line
-# matching EXPECT_MESSAGE (on stdout or stderr). Used for error paths that need no hardware.
+# Runs COMMAND (a ;-list) and checks its exit status is EXPECT_RC and that it prints a line
+# matching EXPECT_MESSAGE (on stdout or stderr): error paths without hardware, tool runs.
 execute_process(COMMAND ${COMMAND} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
 message(STATUS "exit ${rc}\nstdout: ${out}\nstderr: ${err}")
 if(NOT rc STREQUAL "${EXPECT_RC}")

@@ -206,3 +206,33 @@ TEST_CASE("recording: equal times are allowed, backwards frames can be dropped",
   CHECK(n == 4);
   CHECK(src.dropped() == 1);
 }
+
+#include <adapters/datasets/datasets.hpp>
+#include <test_data.hpp>
+
+TEST_CASE("recording: real UTKinect and MSR frames round-trip bit-identically", "[inputs][recording][data]") {
+  const auto dir = puppetry_test::kinect_dir();
+  PUPPETRY_REQUIRE_DATA(dir, "Kinect recordings");
+  for (const auto& d : {datasets::read_utkinect((dir / "utkinect_action3d" / "joints_s02_e01.txt").string()),
+                        datasets::read_msr_action3d((dir / "msr_action3d" / "a16_s03_e02_skeleton3D.txt").string())}) {
+    INFO(d.path);
+    Header h;
+    h.joints = d.joints;
+    h.rate = d.rate;
+    h.source = d.path;
+    const auto path = tmp_file("real.jsonl").string();
+    write_recording(path, h, d.frames);
+    const auto r = read_recording(path);
+    REQUIRE(r.frames.size() == d.frames.size());
+    CHECK(r.header.joints.joints == d.joints.joints);
+    bool same = true;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      same &= std::memcmp(&r.frames[k].time, &d.frames[k].time, sizeof(double)) == 0;
+      for (int j = 0; j < d.frames[k].joint_count; ++j) {
+        same &= std::memcmp(r.frames[k].position[j].data(), d.frames[k].position[j].data(), 3 * sizeof(double)) == 0;
+        same &= r.frames[k].confidence[j] == d.frames[k].confidence[j];
+      }
+    }
+    CHECK(same);
+  }
+}

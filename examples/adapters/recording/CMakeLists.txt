@@ -1,0 +1,11 @@
+# puppetry-record: recordings from the Kinect datasets or the performer simulator (needs nlohmann-json).
+if(NOT TARGET puppetry::json)
+  message(STATUS "puppetry: nlohmann-json not found; puppetry-record skipped")
+  return()
+endif()
+add_executable(puppetry-record puppetry_record.cpp)
+target_include_directories(puppetry-record PRIVATE ${PUPPETRY_SOURCE_DIR}/examples)
+target_link_libraries(puppetry-record PRIVATE puppetry::json)
+if(NOT MSVC)
+  target_compile_options(puppetry-record PRIVATE -Wall -Wextra)
+endif()
