@@ -76,7 +76,8 @@ enum class Foot : std::uint8_t { Auto = 0, Left = 1, Right = 2 };
 
 struct ComposerOptions {
   double ramp = 0.25;      ///< s for a joint's source weight to go from clip to performer (or back)
-  bool ground_feet = true; ///< DM: keep the constrained foot on the floor unless the performer jumps
+  bool ground_feet = true; ///< keep the constrained foot on the floor unless the performer jumps (DM, or
+                           ///< HC with the constrained leg performer-driven)
   double jump_lift = 0.08; ///< m (character scale): both performer feet higher than this = jumping
 };
 
@@ -131,9 +132,15 @@ class Composer {
     for (int j = 0; j < skel_.size(); ++j) weights_[j] += std::clamp(target_[j] - weights_[j], -step, step);
     const Eigen::Quaterniond yaw(Eigen::AngleAxisd(dm_yaw, Eigen::Vector3d::UnitY()));
     rt.solve(clip, weights_.data(), pose_, dm_anchor, yaw);
-    const double w_root = weights_[0];
+    // Grounding weight: DM (the performer's root), or a performer-driven constrained leg (F of
+    // Sect. 5.2; with Auto, both legs performer-driven).
+    double w_ground = weights_[0];
+    const double wl = weights_[rig_.legs[0].upper], wr = weights_[rig_.legs[1].upper];
+    if (constrained == Foot::Left) w_ground = std::max(w_ground, wl);
+    else if (constrained == Foot::Right) w_ground = std::max(w_ground, wr);
+    else w_ground = std::max(w_ground, std::min(wl, wr));
     grounded_ = false;
-    if (opt_.ground_feet && w_root > 0.0) {
+    if (opt_.ground_feet && w_ground > 0.0) {
       // Feet on the floor unless the performer jumps (both feet lifted), smoothly in between.
       const double lift = std::min(rt.foot_lift(kLeftFoot), rt.foot_lift(kRightFoot));
       const double u = std::clamp((lift - opt_.jump_lift) / std::max(1e-6, opt_.jump_lift), 0.0, 1.0);
@@ -141,7 +148,7 @@ class Composer {
       forward_kinematics(skel_, pose_, pos_.data(), rot_.data());
       const double yl = pos_[rig_.legs[0].end].y(), yr = pos_[rig_.legs[1].end].y();
       const double y = constrained == Foot::Left ? yl : constrained == Foot::Right ? yr : std::min(yl, yr);
-      pose_.root.y() += w_root * (1.0 - jumping) * (floor + rt.foot_rest_height() - y);
+      pose_.root.y() += w_ground * (1.0 - jumping) * (floor + rt.foot_rest_height() - y);
       grounded_ = jumping < 0.5;
     }
   }

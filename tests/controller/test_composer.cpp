@@ -144,3 +144,36 @@ TEST_CASE("HC: source weights ramp over the configured time instead of snapping"
   CHECK(switched == Approx(1.0 + 0.2).margin(0.04));  // the filter confirms a new decision after 0.2 s
   CHECK(full - switched == Approx(0.5).margin(0.04));
 }
+
+TEST_CASE("HC lower body (Sect. 5.2): the constrained foot F stays on the floor", "[controller][composer][hc]") {
+  const Skeleton character = synth::cmu_like();
+  const Skeleton performer = synth::cmu_like(0.9);
+  const BodyPartMask legs = BodyPartMask((1u << kBodyLeftLeg) | (1u << kBodyRightLeg));
+  for (Foot f : {Foot::Left, Foot::Right}) {
+    Controller<ScriptedRecogniser> ctl(character, synth::library(character),
+                                       ScriptedRecogniser({{1e300, ScriptedRecogniser::hc(synth::kIdle, legs)}}));
+    const auto calib = synth::stance(performer, 10);
+    ctl.calibrate(calib.data(), static_cast<int>(calib.size()));
+    ctl.set_constrained_foot(f);
+    const int foot = f == Foot::Left ? character.at("lfoot") : character.at("rfoot");
+    const char* kick_hip = f == Foot::Left ? "rfemur" : "lfemur";
+    const char* kick_knee = f == Foot::Left ? "rtibia" : "ltibia";
+    double worst = 0, lowered = 0;
+    for (int k = 0; k < 60; ++k) {
+      const double t = k / 30.0;
+      Pose q = synth::standing(performer);
+      q.local[performer.at(kick_hip)] = synth::rx(-1.2 * std::sin(M_PI * t / 2));  // a kick
+      q.local[performer.at(kick_knee)] = synth::rx(0.6);
+      const char* stand_hip = f == Foot::Left ? "lfemur" : "rfemur";
+      const char* stand_knee = f == Foot::Left ? "ltibia" : "rtibia";
+      q.local[performer.at(stand_hip)] = synth::rx(-0.4);  // the standing leg bends: a crouch
+      q.local[performer.at(stand_knee)] = synth::rx(0.8);
+      const CharacterState& st = ctl.update(synth::sensor_frame(performer, q, t), 1.0 / 30);
+      if (t > 0.5) worst = std::max(worst, std::abs(st.positions[foot].y() - ctl.retargeter().foot_rest_height()));
+      lowered = std::max(lowered, ctl.player().pose().root.y() - st.pose.root.y());
+    }
+    INFO("constrained foot off the floor by up to " << worst << " m; hips lowered " << lowered << " m");
+    CHECK(worst < 0.01);
+    CHECK(lowered > 0.04);  // the clip's hips went down to keep the bent leg's foot on the floor
+  }
+}
