@@ -2,10 +2,12 @@
 // paper's per-joint mean root-relative position and velocity magnitudes (Sect. 4.1, Eq. 1-2).
 #pragma once
 
+#include <puppetry/body_parts.hpp>
 #include <puppetry/feature_window.hpp>
 #include <puppetry/skeleton.hpp>
 #include <puppetry/tracker_frame.hpp>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -64,7 +66,39 @@ struct FeatureLayout {
       if (j >= 0) m |= JointMask(1) << j;
     return m;
   }
+
+  /// The dimensions of the joints in `mask` (ascending; offline), e.g. a body part's dimensions.
+  std::vector<int> dims_of(JointMask mask) const {
+    std::vector<int> v;
+    for (int d = 0; d < dimension; ++d) {
+      const int k = joint[static_cast<std::size_t>(d)];
+      if (k >= 0 && (mask & (JointMask(1) << k))) v.push_back(d);
+    }
+    return v;
+  }
 };
+
+/// Body part (BodyPart) of each recogniser joint of a feature set, found by name (a joint named
+/// like a TrackerJoint gets that joint's part), -1 otherwise; entries beyond joint_count() are -1.
+template <class FeatureSet>
+std::array<int, 32> joint_body_parts(const FeatureSet& fs) {
+  std::array<int, 32> parts;
+  parts.fill(-1);
+  for (int k = 0; k < fs.joint_count() && k < 32; ++k) {
+    const std::string n = fs.joint_name(k);
+    for (int j = 0; j < kTrackerJointCount; ++j)
+      if (n == tracker_joint_name(j)) parts[static_cast<std::size_t>(k)] = body_part_of(j);
+  }
+  return parts;
+}
+
+/// Mask of the recogniser joints of body part `part`, from joint_body_parts().
+inline JointMask part_joints(const std::array<int, 32>& parts, int part) {
+  JointMask m = 0;
+  for (int k = 0; k < 32; ++k)
+    if (parts[static_cast<std::size_t>(k)] == part) m |= JointMask(1) << k;
+  return m;
+}
 
 /// The layout of any FeatureSet.
 template <class FeatureSet>
@@ -92,6 +126,21 @@ void per_joint_squared_distances(const FeatureLayout& layout, const Scalar* a, c
     if (k < 0) continue;
     const Scalar e = a[d] - b[d];
     out[k] += e * e;
+  }
+}
+
+/// Per-body-part squared distance: out[p] = sum of per-joint squared distances of the joints
+/// whose part (parts[k], from joint_body_parts) is p; out has kBodyPartCount entries. No allocation.
+template <class Scalar>
+void per_part_squared_distances(const FeatureLayout& layout, const std::array<int, 32>& parts, const Scalar* a, const Scalar* b, Scalar* out) {
+  for (int p = 0; p < kBodyPartCount; ++p) out[p] = Scalar(0);
+  for (int d = 0; d < layout.dimension; ++d) {
+    const int k = layout.joint[static_cast<std::size_t>(d)];
+    if (k < 0 || k >= 32) continue;
+    const int p = parts[static_cast<std::size_t>(k)];
+    if (p < 0) continue;
+    const Scalar e = a[d] - b[d];
+    out[p] += e * e;
   }
 }
 

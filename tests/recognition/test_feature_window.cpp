@@ -180,8 +180,20 @@ TEST_CASE("FeatureLayout: per-joint squared distances from any feature set", "[r
   CHECK(per[kHead] == Approx(1.0f));
   CHECK(per[kLeftFoot] == 0.0f);
   // Per body part: sum over the part's joints.
-  float arm = 0;
-  for (int k = 0; k < 15; ++k)
-    if (body_part_of(pf.frame_joint(k)) == kBodyRightArm) arm += per[k];
-  CHECK(arm == Approx(0.25f));
+  const auto parts = joint_body_parts(pf);
+  CHECK(parts[kRightElbow] == kBodyRightArm);
+  CHECK(parts[20] == -1);
+  CHECK(part_joints(parts, kBodyRightArm) == body_part_joints(kBodyRightArm));
+  float pp[kBodyPartCount];
+  per_part_squared_distances(l, parts, a.data(), b.data(), pp);
+  CHECK(pp[kBodyRightArm] == Approx(0.25f));
+  CHECK(pp[kBodyHead] == Approx(1.0f));
+  CHECK(pp[kBodyLeftLeg] == 0.0f);
+  const std::vector<int> arm_dims = l.dims_of(body_part_joints(kBodyRightArm));
+  CHECK(arm_dims == std::vector<int>{kRightShoulder, kRightElbow, kRightHand, 15 + kRightShoulder, 15 + kRightElbow, 15 + kRightHand});
+  // Joints named otherwise have no TrackerJoint part; unnamed frame joints >= 15 neither.
+  std::vector<std::string> names;
+  for (int k = 0; k < 31; ++k) names.push_back("bone" + std::to_string(k));
+  CHECK(joint_body_parts(PaperFeatures<float>::all_joints(31, 0, names))[5] == -1);
+  CHECK(joint_body_parts(PaperFeatures<float>::all_joints(31, 0))[20] == -1);
 }
