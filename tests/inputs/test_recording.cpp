@@ -236,3 +236,32 @@ TEST_CASE("recording: real UTKinect and MSR frames round-trip bit-identically", 
     CHECK(same);
   }
 }
+
+#include <puppetry/tracker_normaliser.hpp>
+
+TEST_CASE("recording: several bodies per instant replay through FollowedBody", "[inputs][recording]") {
+  const auto path = tmp_file("bodies.jsonl").string();
+  {
+    Recorder rec(path, Header{});
+    for (int k = 0; k < 30; ++k) {
+      TrackerFrame a, b;
+      a.time = b.time = k / 30.0;
+      for (int j = 0; j < 15; ++j) {
+        a.confidence[j] = b.confidence[j] = 1.0f;
+        a.position[j] = Eigen::Vector3d(0.0, 1.0, -2.5);
+        b.position[j] = Eigen::Vector3d(1.2, 1.0, -3.0 + 0.01 * k);
+      }
+      rec.write(k % 2 ? a : b, nullptr, k % 2 ? 4 : 9);
+      rec.write(k % 2 ? b : a, nullptr, k % 2 ? 9 : 4);
+    }
+  }
+  RecordingSource src(path);
+  FollowedBody<RecordingSource> one(src);
+  TrackerFrame f;
+  int n = 0;
+  while (one.next(f)) {
+    CHECK(one.body() == 4);  // the one on the sensor's axis, then the nearest to it
+    ++n;
+  }
+  CHECK(n == 30);
+}
