@@ -102,7 +102,8 @@ TEST_CASE("puppetry-author reproduces the shipped data/demo byte for byte", "[de
     const std::string name = e.path().filename().string();
     if (name == "log.txt") continue;
     ++files;
-    INFO(name);
+    INFO(name << ": data/demo is out of date with puppetry-author (or an adapter it writes through changed); "
+                 "regenerate with `puppetry-author --out data/demo` and commit");
     REQUIRE(fs::exists(demo_dir() / name));
     const std::string a = slurp(e.path()), b = slurp(demo_dir() / name);
     total += b.size();
