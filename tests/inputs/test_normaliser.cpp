@@ -231,3 +231,55 @@ TEST_CASE("standing calibration finds the real sensor's tilt on UTKinect", "[inp
   mean.normalize();
   for (const auto& u : ups) CHECK(std::acos(std::clamp(u.dot(mean), -1.0, 1.0)) * 180.0 / M_PI < 5.0);
 }
+
+TEST_CASE("levelled by standing calibration, the hips keep their height along real walks", "[inputs][normaliser][data]") {
+  // s05 and s06 walk the furthest in depth (1.4 m and 0.9 m). Raw, the hip centre's height
+  // changes with distance like a sensor pitched down by 8-9 degrees; levelled by the standing
+  // calibration (after the last action) it stays level.
+  const auto dir = puppetry_test::kinect_dir();
+  PUPPETRY_REQUIRE_DATA(dir, "Kinect recordings");
+  struct Case {
+    const char* file;
+    int walk_first, walk_last, clap_end;
+  };
+  const Case cases[] = {{"joints_s05_e01.txt", 708, 888, 4734}, {"joints_s06_e01.txt", 1230, 1366, 3444}};
+  const JointMap m = kinect_v1_map();
+  for (const auto& c : cases) {
+    INFO(c.file);
+    const auto d = datasets::read_utkinect((dir / "utkinect_action3d" / c.file).string());
+    StandingCalibration cal;
+    TrackerFrame t;
+    for (std::size_t k = 0; k < d.size(); ++k)
+      if (d.frame_ids[k] > c.clap_end + 2) {
+        m.apply(d.frames[k], t);
+        cal.add(t);
+      }
+    const auto corr = cal.correction();
+    // least-squares slope of hip-centre height over depth (z), with x as a second regressor
+    auto pitch_slope = [&](bool level) {
+      double sx = 0, sz = 0, sy = 0, n = 0;
+      std::vector<Eigen::Vector3d> p;
+      for (std::size_t k = 0; k < d.size(); ++k)
+        if (d.frame_ids[k] >= c.walk_first && d.frame_ids[k] <= c.walk_last) {
+          Eigen::Vector3d h = d.frames[k].position[0];
+          if (level) h = corr.apply(h);
+          p.push_back(h);
+          sx += h.x(), sy += h.y(), sz += h.z(), ++n;
+        }
+      const Eigen::Vector3d mean(sx / n, sy / n, sz / n);
+      Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+      Eigen::Vector2d b = Eigen::Vector2d::Zero();
+      for (const auto& h : p) {
+        const Eigen::Vector2d r(h.x() - mean.x(), h.z() - mean.z());
+        A += r * r.transpose();
+        b += r * (h.y() - mean.y());
+      }
+      return A.ldlt().solve(b)[1];
+    };
+    const double raw = pitch_slope(false), levelled = pitch_slope(true);
+    WARN(c.file << ": hip height per metre of depth along the walk: raw " << raw << ", levelled " << levelled
+                << " (standing tilt " << corr.tilt() * 180 / M_PI << " deg)");
+    CHECK(std::abs(raw) > 0.1);
+    CHECK(std::abs(levelled) < 0.05);
+  }
+}
