@@ -9,6 +9,7 @@
 #include <puppetry/features.hpp>
 #include <puppetry/heading_features.hpp>
 #include <puppetry/joint_labels.hpp>
+#include <puppetry/mask_search.hpp>
 #include <puppetry/motion_database.hpp>
 #include <puppetry/recogniser.hpp>
 #include <puppetry/thresholds.hpp>
@@ -340,8 +341,10 @@ inline Scores evaluate(LoadedData& data, const Options& opt) {
       auto th = paper_thresholds<float>(per_motion, K, opt.paper_slack, labels.active_masks());
       auto pm = std::make_shared<const PaperModel<float>>(labels, th);
       ExhaustiveSearch<float> ex(pm);
+      MaskSearch<float> mask(pm);
       for (std::size_t t = 0; t < f.test.size(); ++t) {
-        const SearchResult r = ex.run(paper.f.col(f.test[t]).data(), kAllJoints);
+        const float* q = paper.f.col(f.test[t]).data();
+        const SearchResult r = opt.paper_mask_search ? mask.run(q, kAllJoints) : ex.run(q, kAllJoints);
         predicted[t] = r.motion;
         mode[t] = r.index == 0 ? Mode::DM : (r.g_u ? Mode::HC : Mode::MC);
       }
@@ -496,6 +499,92 @@ inline HybridScores evaluate_hybrid(LoadedData& data, const RecogniserConfig& cf
       }
     }
   }
+  return s;
+}
+
+}  // namespace puppetry::eval
+
+#include <puppetry/intention_filter.hpp>
+
+namespace puppetry::eval {
+
+/// Streaming run (the runtime path: Recogniser::push frame by frame, then IntentionFilter) over
+/// every clip with a subject-held-out model. Decision changes per second and accuracy of the
+/// motion over labelled windows, raw and filtered.
+struct StreamScores {
+  double seconds = 0;           ///< streamed time with a full window
+  long raw_changes = 0, filtered_changes = 0;
+  long windows = 0, raw_correct = 0, filtered_correct = 0;
+  long raw_dm = 0, filtered_dm = 0;
+  double us_per_frame = 0;      ///< mean Recogniser::push time
+};
+
+inline bool same_decision(const Intention& a, const Intention& b) {
+  return a.mode == b.mode && a.motion == b.motion && (a.mode != Mode::HC || a.user_parts == b.user_parts);
+}
+
+inline StreamScores evaluate_stream(LoadedData& data, const RecogniserConfig& cfg, const IntentionFilterOptions& fopt) {
+  auto& db = data.db;
+  const int W = FeatureWindow::frames_for(cfg.window_ms, db.rate);
+  if (db.features.parts != cfg.parts) {
+    db.features = HeadingFeatures(cfg.parts, db.rate);
+    db.window_frames = 0;
+  }
+  if (db.window_frames != W) db.build_windows(W);
+  StreamScores s;
+  std::uint64_t one_shot = 0;
+  for (std::size_t m = 0; m < db.motions.size(); ++m)
+    if (db.motions[m].rfind("jump", 0) == 0) one_shot |= std::uint64_t(1) << m;
+  double push_seconds = 0;
+  long pushes = 0;
+  for (int subj = 0; subj < static_cast<int>(db.subjects.size()); ++subj) {
+    std::vector<int> train;
+    for (int w = 0; w < static_cast<int>(db.windows.size()); ++w) {
+      const WindowInfo& x = db.windows[static_cast<std::size_t>(w)];
+      if (x.label >= 0 && x.subject != subj && data.clip_train[static_cast<std::size_t>(x.clip)]) train.push_back(w);
+    }
+    if (train.empty()) continue;
+    auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, train, cfg));
+    Recogniser<> rec(model);
+    for (std::size_t c = 0; c < db.clips.size(); ++c) {
+      const DatabaseClip& clip = db.clips[c];
+      if (clip.subject != db.subjects[static_cast<std::size_t>(subj)] || !data.clip_test[c]) continue;
+      rec.reset();
+      IntentionFilter filter(fopt, one_shot);
+      Intention prev_raw, prev_f;
+      bool have = false;
+      for (int k = 0; k < static_cast<int>(clip.frames.size()); ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const Intention raw = rec.push(clip.frames[static_cast<std::size_t>(k)]);
+        push_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ++pushes;
+        if (k < W - 1) continue;
+        const Intention f = filter.update(raw, 1.0 / db.rate);
+        s.seconds += 1.0 / db.rate;
+        if (have) {
+          if (!same_decision(raw, prev_raw)) ++s.raw_changes;
+          if (!same_decision(f, prev_f)) ++s.filtered_changes;
+        }
+        prev_raw = raw;
+        prev_f = f;
+        have = true;
+        // the window ending at frame k
+        const int wi = [&]() {
+          for (int w = 0; w < static_cast<int>(db.windows.size()); ++w)
+            if (db.windows[static_cast<std::size_t>(w)].clip == static_cast<int>(c) && db.windows[static_cast<std::size_t>(w)].last == k) return w;
+          return -1;
+        }();
+        if (wi < 0 || db.windows[static_cast<std::size_t>(wi)].label < 0) continue;
+        const int truth = db.windows[static_cast<std::size_t>(wi)].label;
+        ++s.windows;
+        if (raw.motion == truth) ++s.raw_correct;
+        if (f.motion == truth) ++s.filtered_correct;
+        if (raw.mode == Mode::DM) ++s.raw_dm;
+        if (f.mode == Mode::DM) ++s.filtered_dm;
+      }
+    }
+  }
+  s.us_per_frame = pushes ? 1e6 * push_seconds / pushes : 0.0;
   return s;
 }
 

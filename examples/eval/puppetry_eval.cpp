@@ -35,6 +35,8 @@ const char* kUsage =
     "  --max-folds N        evaluate an even spread of N folds only\n"
     "  default recogniser levers: --k N --pca N --root-weight W --parts P --balance B --percentile Q\n"
     "    --slack S --dm-parts N --part-candidates N --per-dim-scale --calibrate subject|clip|window\n"
+    "  --stream             stream every clip through Recogniser::push + IntentionFilter (subject held out)\n"
+    "  --no-filter          with --stream: IntentionFilter off\n"
     "  --hybrid N           hybrid-window experiment: N windows per body part with that part replaced\n"
     "  --quiet              no progress on stderr\n";
 
@@ -170,6 +172,7 @@ int main(int argc, char** argv) {
     std::string svg, labels_path, search = "", features = "heading", mode = "default";
     std::vector<double> sweep;
     int hybrid = 0;
+    bool stream = false, filter_on = true;
     for (int a = 1; a < argc; ++a) {
       const std::string o = argv[a];
       auto val = [&]() -> std::string {
@@ -210,7 +213,9 @@ int main(int argc, char** argv) {
         else if (c == "clip") opt.config.calibrate = RecogniserConfig::kAcrossClip;
         else if (c == "window") opt.config.calibrate = RecogniserConfig::kAcrossWindow;
         else usage_error("--calibrate: subject, clip or window");
-      } else if (o == "--hybrid") hybrid = parse_int(o, val());
+      } else if (o == "--stream") stream = true;
+      else if (o == "--no-filter") filter_on = false;
+      else if (o == "--hybrid") hybrid = parse_int(o, val());
       else if (o == "--quiet") opt.progress = false;
       else if (o == "--help" || o == "-h") { std::printf("%s", kUsage); return 0; }
       else usage_error("unknown option " + o);
@@ -250,6 +255,27 @@ int main(int argc, char** argv) {
       }
     }
 
+    if (stream) {
+      IntentionFilterOptions fo;
+      fo.enabled = filter_on;
+      const auto st = eval::evaluate_stream(data, opt.config, fo);
+      const double n = st.windows ? double(st.windows) : 1.0;
+      if (json) {
+        nlohmann::json j = {{"seconds", st.seconds}, {"raw_changes_per_s", st.raw_changes / st.seconds},
+                            {"filtered_changes_per_s", st.filtered_changes / st.seconds}, {"windows", st.windows},
+                            {"raw_accuracy", st.raw_correct / n}, {"filtered_accuracy", st.filtered_correct / n},
+                            {"raw_dm_share", st.raw_dm / n}, {"filtered_dm_share", st.filtered_dm / n}, {"us_per_frame", st.us_per_frame}};
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::printf("streaming (Recogniser::push + IntentionFilter %s), subject held out, window %.0f ms, %.0f s of clips\n",
+                    filter_on ? "on" : "off", opt.config.window_ms, st.seconds);
+        std::printf("decision changes per second: raw %.2f, filtered %.2f\n", st.raw_changes / st.seconds, st.filtered_changes / st.seconds);
+        std::printf("accuracy over %ld labelled windows: raw %s %%, filtered %s %%; DM raw %s %%, filtered %s %%\n", st.windows,
+                    pct(st.raw_correct / n).c_str(), pct(st.filtered_correct / n).c_str(), pct(st.raw_dm / n).c_str(), pct(st.filtered_dm / n).c_str());
+        std::printf("Recogniser::push: %.1f us per frame (features + search + per-part test)\n", st.us_per_frame);
+      }
+      return 0;
+    }
     if (hybrid > 0) {
       nlohmann::json arr = nlohmann::json::object();
       if (!json) std::printf("hybrid windows (one body part replaced by another motion family's, trained without both clips), window %.0f ms\n%-10s %6s %10s %10s %6s %6s %10s\n",
