@@ -1,6 +1,6 @@
 // puppetry — the performer recording format (version 1): line-oriented JSON of tracker frames, so
 // a performance can be captured once (from any tracker) and replayed as a skeleton source (paper
-// Sect. 6: the Kinect input; DESIGN.md "Real trackers": performer-space examples).
+// Sect. 6.1: the Kinect input; DESIGN.md "Real trackers": performer-space examples).
 //
 // Format (UTF-8 text, one JSON object per line, '\n' or "\r\n" line ends):
 //
@@ -291,7 +291,7 @@ class RecordingSource {
       nlohmann::json j = nlohmann::json::parse(s);
       if (!j.is_object()) fail("not a JSON object");
       return j;
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for number overflow
       fail(std::string("bad JSON: ") + e.what());
     }
   }
