@@ -55,6 +55,7 @@ struct GaitParams {
   double step_width = 0.1;    ///< lateral ball offset from the path
   double ball_forward = 0.06; ///< ball ahead of the hip at mid-stance
   double toe_out = 5;
+  double heel_strike = 0;     ///< toes-up foot pitch at contact (degrees), rolled flat about the ankle
   double phase0 = 0;          ///< cycle phase at t = 0
   double start_x = 0, start_z = 0;  ///< path origin
 };
@@ -126,20 +127,31 @@ inline BodySpec gait_spec(const BodyGeometry& g, const GaitParams& p, double t) 
       gait_path(p, tm, &hm);
       leg.yaw = hm + sx * p.toe_out;
       leg.pitch = p.toe_off * smoothstep((psi / p.stance - 0.55) / 0.45);
+      const double roll = psi / p.stance / 0.15;  // heel strike: roll the foot flat about the ankle
+      if (p.heel_strike > 0 && roll < 1) {
+        const Eigen::Matrix3d Y = rot_y(leg.yaw * kDeg);
+        leg.pitch = -p.heel_strike * (1 - smoothstep(roll));
+        leg.ball = (leg.ball - Y * g.foot_vec) + Y * rot_x(leg.pitch * kDeg) * g.foot_vec;
+      }
     } else {
       const double u = (psi - p.stance) / (1 - p.stance);
       const double tm0 = tk + p.stance * T / 2, tm1 = tm0 + T;
-      const Eigen::Vector3d b0 = planted_ball(p, g, side, tm0), b1 = planted_ball(p, g, side, tm1);
+      const Eigen::Vector3d b0 = planted_ball(p, g, side, tm0);
+      Eigen::Vector3d b1 = planted_ball(p, g, side, tm1);
+      double h0m, h1m;
+      gait_path(p, tm0, &h0m);
+      gait_path(p, tm1, &h1m);
+      if (p.heel_strike > 0) {  // land on the heel, toes up
+        const Eigen::Matrix3d Y = rot_y((h1m + sx * p.toe_out) * kDeg);
+        b1 = (b1 - Y * g.foot_vec) + Y * rot_x(-p.heel_strike * kDeg) * g.foot_vec;
+      }
       const double w = smoothstep(u);
       leg.ball = b0 + (b1 - b0) * w;
       const double lift = p.bob_low_at_stance ? std::pow(std::sin(kPi * std::pow(u, 0.8)), 1.0)
                                               : std::sin(kPi * u);
       leg.ball.y() += p.clearance * lift;
-      double h0m, h1m;
-      gait_path(p, tm0, &h0m);
-      gait_path(p, tm1, &h1m);
       leg.yaw = lerp(h0m, h1m, w) + sx * p.toe_out;
-      leg.pitch = u < 0.7 ? lerp(p.toe_off, -8.0, smoothstep(u / 0.7)) : lerp(-8.0, 0.0, (u - 0.7) / 0.3);
+      leg.pitch = u < 0.7 ? lerp(p.toe_off, -8.0, smoothstep(u / 0.7)) : lerp(-8.0, -p.heel_strike, (u - 0.7) / 0.3);
     }
   }
   // Arms swing against the legs: the left arm is forward when the right leg is.
@@ -327,6 +339,7 @@ inline GaitParams walk_params(Rng& r) {
   p.lean = r.uniform(2, 4.5);
   p.step_width = r.uniform(0.085, 0.11);
   p.elbow = r.uniform(14, 22);
+  p.heel_strike = r.uniform(10, 14);
   p.phase0 = r.uniform(0, 1);
   return p;
 }
