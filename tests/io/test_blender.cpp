@@ -1,5 +1,5 @@
 // Optional: Debian's Blender imports a BVH written by puppetry (headless, `blender -b --python`);
-// checks bone and frame counts. Skipped when blender is not installed.
+// checks bone and frame counts and joint positions on three frames. Skipped without blender.
 #include <adapters/asf/asf.hpp>
 #include <adapters/bvh/bvh.hpp>
 
@@ -65,13 +65,26 @@ TEST_CASE("Blender imports puppetry's BVH with all bones and frames", "[io][bvh]
   }
   const std::string bvh_path = (dir / "clip.bvh").string();
   bvh::write_bvh(bvh_path, clip);
+  // Expected joint positions (centimetres, BVH axes) on the first, middle and last frames.
+  const std::string expect_path = (dir / "expect.txt").string();
+  {
+    std::ofstream e(expect_path);
+    const int n = clip.frame_count();
+    for (int f : {0, n / 2, n - 1}) {
+      const auto p = global_positions(clip.skeleton, clip.frames[f]);
+      for (int j = 0; j < clip.skeleton.size(); ++j)
+        e << f << " " << clip.skeleton.names[j] << " " << 100 * p[j].x() << " " << 100 * p[j].y() << " " << 100 * p[j].z() << "\n";
+    }
+  }
   const std::string script = std::string(PUPPETRY_SOURCE_DIR) + "/tests/io/blender_import.py";
   const std::string cmd = "blender -b --factory-startup --python-exit-code 3 --python '" + script + "' -- '" + bvh_path +
-                          "' " + std::to_string(clip.skeleton.size()) + " " + std::to_string(clip.frame_count()) + " 2>&1";
+                          "' " + std::to_string(clip.skeleton.size()) + " " + std::to_string(clip.frame_count()) + " '" + expect_path + "' 2>&1";
   int rc = 0;
   const std::string out = run_capture(cmd, rc);
   INFO(out);
   CHECK(rc == 0);
   CHECK(out.find("PUPPETRY_BLENDER_OK") != std::string::npos);
+  const auto at = out.find("PUPPETRY_BLENDER joints checked");
+  if (at != std::string::npos) WARN(out.substr(at, out.find('\n', at) - at));
   fs::remove_all(dir);
 }
