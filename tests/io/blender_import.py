@@ -1,6 +1,7 @@
-# Run by test_blender.cpp: blender -b --python blender_import.py -- FILE.bvh BONES FRAMES [EXPECT.txt]
+# Run by test_blender.cpp: blender -b --python blender_import.py -- FILE.bvh BONES FRAMES [EXPECT.txt [EXPORT.bvh]]
 # Imports a BVH headless and checks the armature's bone count, the frame range and, when given,
-# joint positions: EXPECT.txt lines "frame(0-based) joint x y z" in the BVH's own axes and units.
+# joint positions: EXPECT.txt lines "frame(0-based) joint x y z" in the BVH's own axes and units;
+# then exports the armature again as EXPORT.bvh (a BVH written by another tool, for the reader).
 import builtins
 import sys
 
@@ -21,6 +22,7 @@ import bpy  # noqa: E402
 argv = sys.argv[sys.argv.index("--") + 1:]
 path, want_bones, want_frames = argv[0], int(argv[1]), int(argv[2])
 expect = argv[3] if len(argv) > 3 else None
+export = argv[4] if len(argv) > 4 else None
 bpy.ops.wm.read_factory_settings(use_empty=True)
 # The importer only ever extends the scene's end frame: start from 1 so it sets the clip's range.
 bpy.context.scene.frame_start = 1
@@ -54,5 +56,11 @@ if ok and expect:
         checked += 1
     print("PUPPETRY_BLENDER joints checked=%d worst difference=%.6f file units" % (checked, worst))
     ok = checked > 0 and worst < 0.1  # 1 mm in centimetres
+if ok and export:
+    bpy.ops.object.select_all(action="DESELECT")
+    arm.select_set(True)
+    bpy.context.view_layer.objects.active = arm
+    bpy.ops.export_anim.bvh(filepath=export, frame_start=1, frame_end=want_frames)
+    print("PUPPETRY_BLENDER exported %s" % export)
 print("PUPPETRY_BLENDER_OK" if ok else "PUPPETRY_BLENDER_FAIL")
 sys.exit(0 if ok else 3)

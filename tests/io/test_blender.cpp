@@ -76,9 +76,10 @@ TEST_CASE("Blender imports puppetry's BVH with all bones and frames", "[io][bvh]
         e << f << " " << clip.skeleton.names[j] << " " << 100 * p[j].x() << " " << 100 * p[j].y() << " " << 100 * p[j].z() << "\n";
     }
   }
+  const std::string export_path = (dir / "exported_by_blender.bvh").string();
   const std::string script = std::string(PUPPETRY_SOURCE_DIR) + "/tests/io/blender_import.py";
   const std::string cmd = "blender -b --factory-startup --python-exit-code 3 --python '" + script + "' -- '" + bvh_path +
-                          "' " + std::to_string(clip.skeleton.size()) + " " + std::to_string(clip.frame_count()) + " '" + expect_path + "' 2>&1";
+                          "' " + std::to_string(clip.skeleton.size()) + " " + std::to_string(clip.frame_count()) + " '" + expect_path + "' '" + export_path + "' 2>&1";
   int rc = 0;
   const std::string out = run_capture(cmd, rc);
   INFO(out);
@@ -86,5 +87,33 @@ TEST_CASE("Blender imports puppetry's BVH with all bones and frames", "[io][bvh]
   CHECK(out.find("PUPPETRY_BLENDER_OK") != std::string::npos);
   const auto at = out.find("PUPPETRY_BLENDER joints checked");
   if (at != std::string::npos) WARN(out.substr(at, out.find('\n', at) - at));
+
+  // The BVH Blender wrote back (another tool's file: 6 channels on every joint, Blender's Z-up
+  // axes, Blender units = the centimetres imported) reads into the same motion: every joint
+  // within 1 mm on every frame once Blender's axes (x, -z, y) are mapped back.
+  REQUIRE(fs::exists(export_path));
+  const bvh::BvhFile back = bvh::read_bvh_file(export_path);
+  const Clip& b = back.clip;
+  REQUIRE(b.skeleton.size() == clip.skeleton.size());
+  REQUIRE(b.frame_count() >= clip.frame_count());
+  CHECK(b.fps == Approx(clip.fps));
+  double worst = 0;
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    const auto pa = global_positions(clip.skeleton, clip.frames[f]);
+    const auto pb = global_positions(b.skeleton, b.frames[f]);
+    for (int j = 0; j < clip.skeleton.size(); ++j) {
+      const Eigen::Vector3d& q = pb[b.skeleton.at(clip.skeleton.names[j])];
+      worst = std::max(worst, (pa[j] - Eigen::Vector3d(q.x(), q.z(), -q.y())).norm());
+    }
+  }
+  CHECK(worst < 1e-3);
+  std::string head;
+  {
+    std::ifstream in(export_path);
+    std::string l;
+    for (int k = 0; k < 6 && std::getline(in, l); ++k) head += l + "\n";
+  }
+  WARN("Blender's own BVH export read back: worst joint difference " << worst
+       << " m, non-root translation channels vary by " << back.max_translation_change << " m; it starts:\n" << head);
   fs::remove_all(dir);
 }
