@@ -1,5 +1,6 @@
-// puppetry — performer simulator: plays a Clip as if a body tracker saw it (paper Sect. 6: the
-// Kinect performer; Sect. 4.4: the hybrid case, one body part doing something else), with
+// puppetry — performer simulator: plays a Clip as if a body tracker saw it (paper Sect. 6.1: the
+// Kinect performer, adults or children; Sect. 4.4: the hybrid case, one body part doing
+// something else), with
 // documented, seeded tracker defects, so recogniser and controller can be tested on streams
 // whose truth is known.
 //

@@ -1,5 +1,5 @@
 // puppetry — UTKinect-Action3D reader (Kinect v1 SDK skeletons, 20 joints; Xia et al. 2012), a
-// real tracker recording for the performer side (paper Sect. 6: Kinect input; DESIGN.md "Real
+// real tracker recording for the performer side (paper Sect. 6.1: Kinect input; DESIGN.md "Real
 // trackers": resample by timestamp, the file's ids are irregular and sometimes duplicated).
 //
 // File: one line per stored skeleton, 61 numbers `frame_id x1 y1 z1 ... x20 y20 z20`, Kinect

@@ -1,5 +1,6 @@
-// puppetry — OpenNI2 (+ NiTE2) live input: the paper's set-up (Sect. 6: "Microsoft Kinect ...
-// OpenNI and NiTE") as a puppetry skeleton source. Optional example adapter: built only when
+// puppetry — OpenNI2 (+ NiTE2) live input as a puppetry skeleton source (paper Sect. 6.1 captures
+// the performer with a Microsoft Kinect and its SDK's skeleton; OpenNI2 + NiTE2 give the same
+// 15-joint skeleton from Kinect v1 / Xtion / PrimeSense sensors, on Linux too). Optional example adapter: built only when
 // OpenNI2 is found; the skeleton part (NiteSource) only when NiTE2 is (PUPPETRY_HAVE_NITE2).
 //
 //   openni::Session     OpenNI2 initialised and one device opened: a sensor (uri empty: any
