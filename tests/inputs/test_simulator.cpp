@@ -292,3 +292,26 @@ TEST_CASE("simulator on real CMU clips: Kinect v1 frames, splice of a real arm",
   CHECK(worst < 1e-9);
 }
 #endif
+
+TEST_CASE("a jittered, gappy simulated stream resampled to 30 Hz is close to the clean one", "[inputs][simulator][normaliser]") {
+  const Clip walk = synthetic::walk_clip(1.0, 0.0, 6.0);
+  SimulatorOptions o;
+  o.jitter = 0.008;
+  o.rate = 12.0;  // a slow tracker, like UTKinect's 5-10 skeletons a second
+  PerformerSimulator sim(walk, o);
+  NormalisedSource<PerformerSimulator> norm(sim);
+  PerformerSimulator truth(walk);  // clean at 30 Hz
+  TrackerFrame f, g;
+  double worst = 0;
+  int n = 0, resets = 0;
+  while (norm.next(f)) {
+    resets += norm.window_reset();
+    truth.pose_frame(f.time, g);
+    for (int j = 0; j < 15; ++j) worst = std::max(worst, (f.position[j] - g.position[j]).norm());
+    ++n;
+  }
+  WARN("12 Hz with 8 ms jitter, resampled to 30 Hz: worst joint error " << worst * 1000 << " mm over " << n << " frames");
+  CHECK(resets == 1);
+  CHECK(n >= 175);
+  CHECK(worst < 0.03);  // linear interpolation of a 12 Hz stream of a walk
+}
