@@ -203,7 +203,7 @@ class Recorder {
     TrackerFrame f;
     std::size_t n = 0;
     while (n < max_frames && source.next(f)) {
-      write(f, source_orientations(source), source_body(source));
+      write(f, source_orientations(source), puppetry::detail::has_body<Source>::value ? source_body(source) : -1);
       ++n;
     }
     return n;
