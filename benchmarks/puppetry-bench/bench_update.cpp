@@ -8,8 +8,8 @@
 //   BM_Update/paper_exhaustive  the same with ExhaustiveSearch (the paper's own walk, Alg. 1)
 //   BM_Update/default_knn       the default recogniser (heading features, 512 ms, PCA 16, 9-NN)
 //   BM_Update/scripted          a scripted MC / HC / DM sequence: the controller alone
-// Needs ../shared/data/cmu (PUPPETRY_DATA); skipped with a message otherwise (the project's demo
-// material, data/demo, is not in the tree yet).
+// Clips: ../shared/data/cmu (PUPPETRY_DATA) when present, else the project's own data/demo
+// material (the label says which); skipped with a message when neither is there.
 #include <benchmark/benchmark.h>
 
 #if __has_include(<puppetry/controller.hpp>) && __has_include(<puppetry/paper_recogniser.hpp>) && \
@@ -124,6 +124,7 @@ void run_update(benchmark::State& state, const UpdateData& u, R recogniser) {
   state.counters["HC"] = modes[2] / it;
   state.counters["character_joints"] = u.character.size();
   state.counters["clips"] = static_cast<double>(u.library.clips.size());
+  state.SetLabel(pb::cmu_data()->source);
   state.SetItemsProcessed(state.iterations());
 }
 

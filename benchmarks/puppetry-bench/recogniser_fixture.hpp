@@ -1,6 +1,7 @@
 // puppetry-bench — a trained default recogniser (DESIGN.md item 6) for the per-frame cases: on
-// the real CMU clips (../shared/data/cmu via the ASF loader) when present, else on synthetic
-// in-place motions (one per paper motion), and the tracker frames to replay through it.
+// the real CMU clips (../shared/data/cmu via the ASF loader) when present, else the project's
+// data/demo clips, else synthetic in-place motions (one per paper motion), and the tracker frames
+// to replay through it.
 #pragma once
 
 #include "bench_data.hpp"
@@ -52,7 +53,7 @@ inline const TrainedRecogniser& trained_recogniser() {
         for (const auto& s : row.segments) segs.push_back({s.cls, s.first, s.last});
         db.add_clip(cmu->clips[k], row.subject, row.cls, segs);
       }
-      t.source = "CMU (" + std::to_string(cmu->rows.size()) + " clips)";
+      t.source = cmu->source;
       loaded = true;
     }
 #endif
