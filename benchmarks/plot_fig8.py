@@ -241,6 +241,12 @@ def figures(results):
             out.append(("%s_vs_baseline_472" % fam, "%s vs baseline at 472 combinations: %.1fx faster "
                         "(%s us vs %s us; target >= 10x)" % (fam, r, fmt_us(d[472]["time_us"]),
                                                              fmt_us(base[472]["time_us"])), r))
+    prop = dict(series(results, "BM_ProposalBlockedExhaustive"))
+    if 472 in prop and 472 in base:
+        r = base[472]["time_us"] / prop[472]["time_us"]
+        out.append(("proposal_vs_baseline_472", "(proposal, bench tree) blocked exhaustive vs baseline at 472: %.1fx faster "
+                    "(%s us); %.1fx faster than ExhaustiveSearch" % (r, fmt_us(prop[472]["time_us"]),
+                                                                   exh[472]["time_us"] / prop[472]["time_us"] if 472 in exh else float("nan")), r))
     for fam, d in (("Baseline", base), ("ExhaustiveSearch", exh)):
         if d:
             rates = [(n, n / (r["time_us"] * 1e-6)) for n, r in d.items()]
@@ -281,12 +287,13 @@ def markdown(results, machine, figs, path):
     o = ["# puppetry-bench results", "", "Machine: %s. Median CPU time of the repetitions, one thread." % machine, ""]
     o.append("## Fig. 8: intention search vs table size")
     o.append("")
-    o.append("| combinations | table | baseline µs | ExhaustiveSearch µs | MaskSearch µs | exhaustive / mask | "
-             "baseline / exhaustive | paper ms/frame |")
-    o.append("|---:|---|---:|---:|---:|---:|---:|---:|")
     base = dict(series(results, "BM_BaselineSearch"))
     exh = dict(series(results, "BM_ExhaustiveSearch"))
     mask = dict(series(results, "BM_MaskSearch"))
+    prop = dict(series(results, "BM_ProposalBlockedExhaustive"))
+    o.append("| combinations | table | baseline µs | ExhaustiveSearch µs | MaskSearch µs | exhaustive / mask | "
+             "baseline / exhaustive | paper ms/frame |" + (" proposal: blocked exhaustive µs |" if prop else ""))
+    o.append("|---:|---|---:|---:|---:|---:|---:|---:|" + ("---:|" if prop else ""))
     paper = dict(PAPER_POINTS)
     for n in sorted(set(base) | set(exh) | set(mask)):
         label = next((d[n]["label"] for d in (base, exh, mask) if n in d and d[n]["label"]), "")
@@ -294,11 +301,20 @@ def markdown(results, machine, figs, path):
         o.append("| %d | %s | %s | %s | %s | %s | %s | %s |" % (
             n, label, fmt_us(b), fmt_us(e), fmt_us(m),
             "%.0f" % (e / m) if e and m else "—", "%.1f" % (b / e) if b and e else "—",
-            "%.1f (%g fps)" % (1e3 / paper[n], paper[n]) if n in paper else ""))
+            "%.1f (%g fps)" % (1e3 / paper[n], paper[n]) if n in paper else "")
+                 + (" %s |" % fmt_us(prop[n]["time_us"] if n in prop else None) if prop else ""))
     o.append("")
     o.append("Table labels: `paper` = the paper's 9 motions (5 active joints for idle/walk/run, 7 for the jumps) "
              "on 15 tracker joints; `MxK/J` = M motions with K active joints each on J recogniser joints. "
              "The paper's column is 1/fps of its whole application on a 2017 Intel i7 (Sect. 6.2.1), not a search time.")
+    if prop:
+        o.append("")
+        o.append("`proposal`: `benchmarks/puppetry-bench/proposals/blocked_exhaustive.hpp`, a faster exhaustive walk "
+                 "(same answers) offered to the owner of `exhaustive_search.hpp`; not library code.")
+    o.extend(knn_section(results))
+    o.extend(simple_section(results, "Feature extraction (one window)", ("BM_PaperFeatures", "BM_HeadingFeatures")))
+    o.extend(simple_section(results, "Per frame", ("BM_RecogniserPush", "BM_Update")))
+    o.extend(simple_section(results, "ASF/AMC parsing", ("BM_Asf", "BM_Amc"), bytes_rate=True))
     o.append("")
     o.append("## Figures (issue 6)")
     o.append("")
@@ -321,6 +337,64 @@ def markdown(results, machine, figs, path):
     o.append("")
     with open(path, "w") as f:
         f.write("\n".join(o))
+
+
+def knn_section(results):
+    """FlannSearch vs brute force: one row per (dims, n), one column per engine."""
+    engines = [("BM_BruteForceKnn", "BruteForceKnn"), ("BM_FlannKdTreeSingle", "FLANN single kd-tree (exact)"),
+               ("BM_FlannKdTreeExact", "FLANN kd-tree, checks -1 (exact)"), ("BM_FlannKdTreeApprox", "FLANN 4 trees, 64 checks"),
+               ("BM_FlannLinear", "FLANN linear")]
+    pat = re.compile(r"^(BM_\w+)/dims:(\d+)/n:(\d+)$")
+    cells, keys = {}, set()
+    for name, rec in results.items():
+        m = pat.match(name)
+        if m and not rec.get("error"):
+            k = (int(m.group(2)), int(m.group(3)))
+            keys.add(k)
+            cells[(m.group(1), k)] = rec
+    if not keys:
+        return []
+    o = ["", "## k-NN: FlannSearch vs brute force (k = 9, synthetic clustered data)", "",
+         "µs per query (median); recall of the exact 9 nearest and index build time in parentheses where not exact / not trivial.", "",
+         "| dims | windows | " + " | ".join(e[1] for e in engines) + " |", "|---:|---:|" + "---:|" * len(engines)]
+    for k in sorted(keys):
+        row = []
+        for fam, _ in engines:
+            r = cells.get((fam, k))
+            if not r:
+                row.append("—")
+                continue
+            t = fmt_us(r["time_us"])
+            extra = []
+            rc = r["counters"].get("recall")
+            if rc is not None and rc < 0.9995:
+                extra.append("recall %.2f" % rc)
+            b = r["counters"].get("build_s")
+            if b is not None and b >= 0.05:
+                extra.append("build %.2g s" % b)
+            row.append(t + (" (" + ", ".join(extra) + ")" if extra else ""))
+        o.append("| %d | %d | %s |" % (k[0], k[1], " | ".join(row)))
+    return o
+
+
+def simple_section(results, title, prefixes, bytes_rate=False):
+    rows = [(n, r) for n, r in sorted(results.items(), key=lambda kv: natural_key(kv[0])) if n.startswith(prefixes)]
+    if not rows:
+        return []
+    o = ["", "## " + title, "", "| case | median CPU µs | %s |" % ("MB/s" if bytes_rate else "note"), "|---|---:|---|"]
+    for n, r in rows:
+        if r.get("error"):
+            o.append("| %s | skipped | %s |" % (n, esc(r["error"])))
+            continue
+        if bytes_rate:
+            bps = r["counters"].get("bytes_per_second")
+            note = "%.0f" % (bps / 1e6) if bps else ""
+        else:
+            note = r["label"]
+            if n.startswith("BM_Update"):
+                note = "%.3f %% of a 60 Hz frame; %s" % (100.0 * r["time_us"] / FRAME_60HZ_US, r["label"])
+        o.append("| %s | %s | %s |" % (n, fmt_us(r["time_us"]), esc(note)))
+    return o
 
 
 def fmt_counter(v):
