@@ -1,0 +1,8 @@
+# puppetry-kinect-eval: performer-space recognition on the real Kinect recordings (issue 8).
+add_executable(puppetry-kinect-eval puppetry_kinect_eval.cpp)
+target_link_libraries(puppetry-kinect-eval PRIVATE puppetry::puppetry)
+target_include_directories(puppetry-kinect-eval PRIVATE ${PUPPETRY_SOURCE_DIR}/examples)
+target_compile_definitions(puppetry-kinect-eval PRIVATE PUPPETRY_KINECT_EVAL_DEFAULT_DATA="${PUPPETRY_DEFAULT_DATA}")
+if(NOT MSVC)
+  target_compile_options(puppetry-kinect-eval PRIVATE -Wall -Wextra)
+endif()

@@ -1,0 +1,140 @@
+// puppetry-kinect-eval — performer-space recognition on the real Kinect recordings (issue 8):
+// leave-one-subject-out over ../shared/data/kinect, training on every CMU clip plus the other
+// subjects' mimicry examples; prints the issue's targets, raw and after PartHysteresis.
+#include <adapters/performer/kinect_eval.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+using namespace puppetry;
+
+namespace {
+const char* kUsage =
+    "usage: puppetry-kinect-eval [options]\n"
+    "  --cmu INDEX.tsv        CMU clip index [$PUPPETRY_DATA/cmu/INDEX.tsv]\n"
+    "  --mimicry MIMICRY.tsv  Kinect label index [$PUPPETRY_DATA/kinect/MIMICRY.tsv]\n"
+    "  --subject S            hold out only subject S (repeatable)\n"
+    "  ablation: --no-tilt --no-proportions --no-heading-filter --no-height-filter --no-examples\n"
+    "            --no-standing-examples --no-performer-thresholds --no-hysteresis\n"
+    "  --percentile Q         per-part threshold quantile on the tracker windows [0.99]\n"
+    "  --slack S              per-part threshold factor [1]\n"
+    "  --off S                hysteresis: seconds back within threshold before the clip drives a part [0.5]\n"
+    "  --on S                 hysteresis: seconds out of threshold before the performer drives a part [0.1]\n"
+    "  --window-ms MS --k N --dm-parts N   recogniser levers\n"
+    "  --per-subject          print every fold\n"
+    "  --diag                 recognised motions and HC parts per category\n"
+    "  --quiet\n";
+
+[[noreturn]] void usage_error(const std::string& m) {
+  std::fprintf(stderr, "puppetry-kinect-eval: %s\n%s", m.c_str(), kUsage);
+  std::exit(2);
+}
+double num(const std::string& o, const std::string& v) {
+  char* e = nullptr;
+  const double d = std::strtod(v.c_str(), &e);
+  if (v.empty() || *e) usage_error(o + ": '" + v + "' is not a number");
+  return d;
+}
+std::string data_dir() {
+  if (const char* e = std::getenv("PUPPETRY_DATA"); e && *e) return e;
+  return PUPPETRY_KINECT_EVAL_DEFAULT_DATA;
+}
+void row(const char* name, const performer::Count* c, const char* target) {
+  std::printf("%-44s %6ld  %6.1f %%  %6.1f %%   %s\n", name, c[1].n, 100 * c[0].share(), 100 * c[1].share(), target);
+}
+void print(const performer::KinectScores& s) {
+  std::printf("%-44s %6s  %8s  %8s   %s\n", "", "windows", "raw", "filtered", "target");
+  row("jogging on the spot (active) -> MC run", s.jog_run, ">= 80 %");
+  row("jogging on the spot (all windows) -> MC run", s.jog_all_run, "");
+  row("UTKinect walks -> MC walk", s.walk_walk, ">= 80 %");
+  row("UTKinect standing -> MC idle", s.stand_idle, ">= 90 %");
+  row("arm waves (active) -> waving arm(s) HC/DM", s.wave_arm, ">= 80 %");
+  row("standing -> DM or HC", s.stand_dmhc, "< 10 %");
+  row("walking -> DM or HC", s.walk_dmhc, "< 10 %");
+  row("jogging -> DM or HC", s.jog_dmhc, "< 10 %");
+  row("other motions (bend, kick, clap, ...) -> DM/HC", s.other_dmhc, "(higher is better)");
+}
+void print_diag(const performer::KinectScores& s) {
+  const char* cats[5] = {"jogging", "walks", "standing", "waves", "other"};
+  const auto m = performer::nine_motions();
+  std::printf("\nraw recognised motion per category (%% of windows; DM last), then HC parts (%% of windows)\n%-9s", "");
+  for (const auto& x : m) std::printf(" %6.6s", x.c_str() + (x.size() > 6 ? x.size() - 6 : 0));
+  std::printf("     DM |  head torso  larm  rarm  lleg  rleg\n");
+  for (int c = 0; c < 5; ++c) {
+    long n = 0;
+    for (int k = 0; k < 10; ++k) n += s.motion_hist[c][k];
+    if (!n) continue;
+    std::printf("%-9s", cats[c]);
+    for (int k = 0; k < 10; ++k) std::printf(" %6.1f", 100.0 * s.motion_hist[c][k] / n);
+    std::printf(" |");
+    for (int p = 0; p < puppetry::kBodyPartCount; ++p) std::printf(" %5.1f", 100.0 * s.part_hist[c][p] / n);
+    std::printf("\n");
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    performer::KinectEvalOptions opt;
+    std::string cmu = data_dir() + "/cmu/INDEX.tsv", mim = data_dir() + "/kinect/MIMICRY.tsv";
+    bool per_subject = false, diag = false;
+    for (int a = 1; a < argc; ++a) {
+      const std::string o = argv[a];
+      auto val = [&]() -> std::string {
+        if (a + 1 >= argc) usage_error(o + " needs a value");
+        return argv[++a];
+      };
+      if (o == "--cmu") cmu = val();
+      else if (o == "--mimicry") mim = val();
+      else if (o == "--subject") opt.only_subjects.push_back(val());
+      else if (o == "--no-tilt") opt.tilt = false;
+      else if (o == "--no-proportions") opt.proportions = false;
+      else if (o == "--no-heading-filter") opt.stabilise_heading = false;
+      else if (o == "--no-height-filter") opt.stabilise_height = false;
+      else if (o == "--no-examples") opt.examples = false;
+      else if (o == "--no-standing-examples") opt.standing_examples = false;
+      else if (o == "--no-performer-thresholds") opt.performer_thresholds = false;
+      else if (o == "--no-hysteresis") opt.hysteresis.enabled = false;
+      else if (o == "--percentile") opt.threshold_percentile = num(o, val());
+      else if (o == "--slack") opt.threshold_slack = num(o, val());
+      else if (o == "--off") opt.hysteresis.off = num(o, val());
+      else if (o == "--on") opt.hysteresis.on = num(o, val());
+      else if (o == "--window-ms") opt.config.window_ms = num(o, val());
+      else if (o == "--k") opt.config.k = static_cast<int>(num(o, val()));
+      else if (o == "--dm-parts") { opt.config.dm_out_parts = static_cast<int>(num(o, val())); opt.hysteresis.dm_parts = opt.config.dm_out_parts; }
+      else if (o == "--per-subject") per_subject = true;
+      else if (o == "--diag") diag = true;
+      else if (o == "--quiet") opt.progress = false;
+      else if (o == "--help" || o == "-h") { std::printf("%s", kUsage); return 0; }
+      else usage_error("unknown option " + o);
+    }
+    opt.config.validate();
+    const auto db = performer::load_cmu(cmu, opt.config, opt.progress);
+    const auto set = performer::load_mimicry(mim);
+    const auto r = performer::evaluate_kinect(db, set, opt);
+    std::printf("puppetry-kinect-eval: leave-one-subject-out over %zu Kinect subjects, window %.0f ms, %.1f s\n",
+                r.subjects.size(), opt.config.window_ms, r.seconds);
+    std::printf("steps: tilt %s, proportions %s, heading filter %s, height filter %s, examples %s, standing examples %s, "
+                "performer thresholds %s (q %.3f x %.2f), hysteresis %s (on %.2f s, off %.2f s)\n",
+                opt.tilt ? "on" : "off", opt.proportions ? "on" : "off", opt.stabilise_heading ? "on" : "off",
+                opt.stabilise_height ? "on" : "off", opt.examples ? "on" : "off", opt.standing_examples ? "on" : "off",
+                opt.performer_thresholds ? "on" : "off", opt.threshold_percentile, opt.threshold_slack,
+                opt.hysteresis.enabled ? "on" : "off", opt.hysteresis.on, opt.hysteresis.off);
+    for (const auto& [person, c] : r.calibrations)
+      std::printf("  calibration %-20s %4d frames  tilt %5.1f deg  size ratio %.2f%s%s\n", person.c_str(), c.frames,
+                  c.calibration.tilt_degrees(), c.calibration.size_ratio(), c.error.empty() ? "" : "  ", c.error.c_str());
+    if (per_subject)
+      for (std::size_t i = 0; i < r.subjects.size(); ++i) {
+        std::printf("\nsubject %s\n", r.subjects[i].c_str());
+        print(r.per_subject[i]);
+      }
+    std::printf("\nall subjects\n");
+    print(r.total);
+    if (diag) print_diag(r.total);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "puppetry-kinect-eval: %s\n", e.what());
+    return 1;
+  }
+}
