@@ -189,6 +189,12 @@ TEST_CASE("recording: malformed files give errors naming file and line", "[input
   std::string no_joints = kHeader15;
   no_joints.replace(no_joints.find("\"joints\""), 8, "\"names\"");
   expect("nojoints.jsonl", no_joints + "\n", "1", "no \"joints\"");
+  std::string bad_parent = kHeader15;
+  bad_parent.replace(bad_parent.find("\"parents\":[1"), 12, "\"parents\":[4294967296");
+  expect("parent.jsonl", bad_parent + "\n", "1", "parent index 4294967296 is out of range");
+  std::string big_body = f0;
+  big_body.insert(big_body.size() - 1, ",\"body\":18446744073709551615");
+  expect("body.jsonl", kHeader15 + "\n" + big_body + "\n", "2", "not a 32-bit integer");
   std::string bad_rate = kHeader15;
   bad_rate.replace(bad_rate.find("\"rate\":30.0"), 11, "\"rate\":-1.0");
   expect("rate.jsonl", bad_rate + "\n", "1", "rate");

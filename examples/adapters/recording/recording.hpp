@@ -334,9 +334,9 @@ class RecordingSource {
         fail("header \"parents\" must hold one integer per joint (" + std::to_string(n) + ")");
       for (const auto& v : p) {
         if (!v.is_number_integer()) fail("header \"parents\" must hold integers");
-        const int pj = v.get<int>();
-        if (pj < -1 || pj >= n) fail("header parent index " + std::to_string(pj) + " is out of range");
-        header_.joints.parents.push_back(pj);
+        const long long pj = v.is_number_unsigned() && v.get<unsigned long long>() > 1000000ull ? 1000000ll : v.get<long long>();
+        if (pj < -1 || pj >= n) fail("header parent index " + v.dump() + " is out of range");
+        header_.joints.parents.push_back(static_cast<int>(pj));
       }
     } else {
       header_.joints.parents.assign(static_cast<std::size_t>(n), -1);
@@ -419,8 +419,11 @@ class RecordingSource {
     }
     body_ = 0;
     if (j.contains("body")) {
-      if (!j["body"].is_number_integer()) fail("frame \"body\" is not an integer");
-      body_ = j["body"].get<int>();
+      const auto& b = j["body"];
+      if (!b.is_number_integer() || (b.is_number_unsigned() && b.get<unsigned long long>() > 2147483647ull) ||
+          (!b.is_number_unsigned() && (b.get<long long>() < -2147483647ll || b.get<long long>() > 2147483647ll)))
+        fail("frame \"body\" is not a 32-bit integer");
+      body_ = static_cast<int>(b.get<long long>());
     }
     last_time_ = t;
     have_time_ = true;
