@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdio>
+
 using namespace puppetry;
 
 TEST_CASE("One Euro filter: smooths a still noisy point, follows a moving one", "[inputs][filter]") {
@@ -89,4 +91,47 @@ TEST_CASE("tracker filter on real UTKinect: jitter down at rest, bounded lag on 
   CHECK(standing > 500);
   CHECK(factor > 1.25);
   CHECK(lag_max < 0.09);
+}
+
+// Hidden (not run by ctest): the parameter sweep behind the table in docs/readme/50-inputs.md.
+//   ./build-in/tests/inputs/test_inputs "[.filter-sweep]"
+TEST_CASE("One Euro parameter sweep on UTKinect", "[.filter-sweep]") {
+  const auto dir = puppetry_test::kinect_dir();
+  PUPPETRY_REQUIRE_DATA(dir, "Kinect recordings");
+  datasets::MimicryIndex idx((dir / "MIMICRY.tsv").string());
+  std::vector<filter_metrics::Track> tracks;
+  std::vector<std::vector<bool>> standing;
+  std::vector<std::pair<int, int>> walks;
+  for (int s = 1; s <= 7; ++s) {
+    const std::string file = "utkinect_action3d/joints_s0" + std::to_string(s) + "_e01.txt";
+    std::vector<std::pair<int, int>> labelled;
+    const datasets::MimicryRow* walk = nullptr;
+    for (const auto& r : idx.rows())
+      if (r.file == file) {
+        labelled.push_back({r.first, r.last});
+        if (r.cls == "walk_forward") walk = &r;
+      }
+    tracks.push_back(filter_metrics::tracker15(idx.file(*walk)));
+    standing.push_back(filter_metrics::standing(tracks.back(), labelled));
+    walks.push_back({walk->first, walk->last});
+  }
+  for (double mc : {0.25, 0.5, 1.0, 2.0})
+    for (double beta : {0.5, 1.0, 2.0, 4.0, 8.0}) {
+      OneEuroParams p;
+      p.min_cutoff = mc;
+      p.beta = beta;
+      double sr = 0, sf = 0, lag_sum = 0, lag_max = 0;
+      long nr = 0, nf = 0;
+      for (std::size_t s = 0; s < tracks.size(); ++s) {
+        const auto filt = filter_metrics::filtered(tracks[s].frames, p);
+        filter_metrics::jerk_standing(standing[s], tracks[s].frames, sr, nr);
+        filter_metrics::jerk_standing(standing[s], filt, sf, nf);
+        const double lag = filter_metrics::lag(tracks[s], filt, walks[s].first + 15, walks[s].second);
+        lag_sum += lag;
+        lag_max = std::max(lag_max, lag);
+      }
+      std::printf("min_cutoff %.2f Hz  beta %4.1f  jitter %.1f -> %.1f mm (/%.2f)  walk lag mean %.0f ms max %.0f ms\n", mc,
+                  beta, std::sqrt(sr / nr) * 1000, std::sqrt(sf / nf) * 1000, std::sqrt(sr / nr) / std::sqrt(sf / nf),
+                  lag_sum / tracks.size() * 1000, lag_max * 1000);
+    }
 }
