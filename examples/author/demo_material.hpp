@@ -127,6 +127,10 @@ inline const char* kPerformerSource =
     "puppetry-author scripted performer (synthetic, in place; world frame: metres, +Y up, floor y=0, "
     "the performer faces +Z, its left is +X; seeded noise 4 mm)";
 
+inline const char* kMimicrySource =
+    "puppetry-author teach take: the scripted performer mimicking each motion on the spot (performer-space "
+    "training examples; synthetic, world frame as performer.jsonl; seeded noise 4 mm)";
+
 /// Every file of data/demo/ by name, with its exact content.
 inline std::map<std::string, std::string> demo_material() {
   std::map<std::string, std::string> files;
@@ -137,6 +141,8 @@ inline std::map<std::string, std::string> demo_material() {
   files["INDEX.tsv"] = index_text(clips);
   files["performer.jsonl"] = recording_text(performer_frames(), kPerformerRate, kPerformerSource);
   files["performer.tsv"] = performer_truth_text(performer_script(geometry_of(demo_performer_body())));
+  files["mimicry.jsonl"] = recording_text(mimicry_frames(), kPerformerRate, kMimicrySource);
+  files["mimicry.tsv"] = performer_truth_text(mimicry_script(geometry_of(demo_performer_body())));
   return files;
 }
 

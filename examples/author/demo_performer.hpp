@@ -209,14 +209,60 @@ inline BodySpec performer_spec(const std::vector<PerformerSegment>& script, doub
   return s;
 }
 
-/// The performer as tracker frames (15 TrackerJoints, confidence 1, seeded noise).
-inline std::vector<TrackerFrame> performer_frames() {
+/// Performer-space training examples (DESIGN.md "Real trackers": in-place mimicry recorded with
+/// the tracker must enter the recogniser's training set; paper Sect. 6.2.2 "personalization"):
+/// a separate teach take of the same performer mimicking each of the nine motions on the spot,
+/// standing first (for calibration), with other phases, cadences, turn rates and jump heights
+/// than the scripted performance. Every segment is MC of its motion.
+inline std::vector<PerformerSegment> mimicry_script(const BodyGeometry& g) {
+  std::vector<PerformerSegment> v;
+  auto add = [&](double dur, const char* motion, const char* note, std::function<BodySpec(double)> f) {
+    const double t0 = v.empty() ? 0.0 : v.back().t1;
+    v.push_back({t0, t0 + dur, "MC", motion, "-", note, std::move(f)});
+  };
+  auto idle = [g](double phase) {
+    IdleParams p;
+    p.phase = phase;
+    p.look = 7;
+    return [g, p](double t) { return idle_spec(g, p, t); };
+  };
+  auto gait = [g](GaitParams p, double cycle_hz, double turn, double heading0) {
+    p.cycle_hz = cycle_hz;
+    p.turn_deg_s = turn;
+    p.heading0 = heading0;
+    p.phase0 = 0.3;
+    return [g, p](double t) { return gait_spec(g, p, t); };
+  };
+  auto jump = [g](double rise) {
+    JumpParams p;
+    p.rise = rise;
+    p.forward = 0;
+    p.t_stand = 0.3;
+    p.arm_up = 65;
+    return [g, p](double t) { return jump_spec(g, p, t); };
+  };
+  add(5, "idle", "standing (teach take)", idle(0.6));
+  add(8, "walk_forward", "walking on the spot", gait(in_place_walk(), 0.85, 0, 0));
+  add(4, "walk_left", "walking on the spot, turning left", gait(in_place_walk(), 0.95, 25, 0));
+  add(4, "walk_right", "walking on the spot, turning right", gait(in_place_walk(), 0.95, -25, 100));
+  add(3, "idle", "standing", idle(2.4));
+  add(6, "run_forward", "jogging on the spot", gait(in_place_jog(), 1.45, 0, 0));
+  add(4, "run_left", "jogging on the spot, turning left", gait(in_place_jog(), 1.5, 35, 0));
+  add(4, "run_right", "jogging on the spot, turning right", gait(in_place_jog(), 1.5, -35, 140));
+  add(3, "idle", "standing", idle(3.7));
+  add(3, "jump_low", "a standing jump", jump(0.18));
+  add(2, "idle", "standing", idle(4.4));
+  add(3, "jump_high", "a high standing jump", jump(0.4));
+  add(3, "idle", "standing", idle(5.1));
+  return v;
+}
+
+/// A script as tracker frames (15 TrackerJoints, confidence 1, seeded noise).
+inline std::vector<TrackerFrame> script_frames(const std::vector<PerformerSegment>& script, std::uint64_t seed) {
   const Body& body = demo_performer_body();
-  const BodyGeometry g = geometry_of(body);
-  const auto script = performer_script(g);
   const JointMap map = cmu_map(body.skeleton);
   const int n = static_cast<int>(std::floor(script.back().t1 * kPerformerRate + 1e-9));
-  Rng rng(0x70e7f0e3ull);
+  Rng rng(seed);
   std::vector<TrackerFrame> frames;
   frames.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
@@ -232,6 +278,16 @@ inline std::vector<TrackerFrame> performer_frames() {
     frames.push_back(tf);
   }
   return frames;
+}
+
+/// The performer as tracker frames.
+inline std::vector<TrackerFrame> performer_frames() {
+  return script_frames(performer_script(geometry_of(demo_performer_body())), 0x70e7f0e3ull);
+}
+
+/// The teach take (mimicry_script) as tracker frames.
+inline std::vector<TrackerFrame> mimicry_frames() {
+  return script_frames(mimicry_script(geometry_of(demo_performer_body())), 0x3a1c5e77ull);
 }
 
 /// The recording as JSON lines in the project's recording format (adapters/recording/,
