@@ -185,6 +185,7 @@ class ClipPlayer {
       : skel_(character), motions_(lib.motions), idle_(lib.idle), opt_(opt) {
     skel_.validate();
     if (lib.clips.empty()) throw Error("ClipPlayer: the motion library has no clips");
+    if (lib.motions.empty()) throw Error("ClipPlayer: the motion library has no motions");
     std::vector<char> loops(lib.clips.size(), 1);
     for (const auto& m : lib.motions)
       for (int c : m.clips) {
@@ -250,6 +251,7 @@ class ClipPlayer {
       if (requested_ >= 0) start(requested_, -1, -1);
       else if (idle_ >= 0) start(idle_, -1, -1);
       else start(0, -1, -1);
+      if (count_ == 0) return;  // nothing playable (motions without clips)
     }
     // Fades: the newest layer rises, the others share what is left.
     Layer& top = layers_[count_ - 1];

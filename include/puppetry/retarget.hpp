@@ -94,6 +94,9 @@ inline RetargetRig cmu_retarget_rig(const Skeleton& s) {
 struct RetargetOptions {
   bool mirror = false;          ///< swap left and right (the character mirrors the performer)
   float min_confidence = 0.3f;  ///< below this a tracker joint counts as untracked
+  /// A joint exactly at (0,0,0) counts as untracked: how Kinect SDKs report "not tracked" in
+  /// files without confidences (UTKinect); the tracker sits at the origin of its own frame.
+  bool origin_untracked = true;
   double twist_bend_min = 0.15; ///< rad: below this limb bend the twist is not taken from the bend plane
   double twist_bend_full = 0.5; ///< rad: from this bend on it is taken fully
 };
@@ -360,15 +363,22 @@ class Retargeter {
   const Eigen::Quaterniond& rest_body_frame(Anchor a) const { return C_[static_cast<int>(a)]; }
   /// Whether tracker joint j was tracked in the last update.
   bool joint_tracked(int j) const { return tracked_[j]; }
-  /// Performer heading in calibrated space (radians about +Y, 0 = facing the calibration forward).
+  /// Performer heading in calibrated space (radians about +Y, 0 = facing the calibration
+  /// forward), from the hip and shoulder lines together: forward = (side x up) on the floor.
   double heading() const {
-    const Eigen::Vector3d z = F_[0] * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d side = (q_[kLeftHip] - q_[kRightHip]) + (q_[kLeftShoulder] - q_[kRightShoulder]);
+    const Eigen::Vector3d z = side.cross(Eigen::Vector3d::UnitY());
+    if (z.x() * z.x() + z.z() * z.z() < 1e-12) {
+      const Eigen::Vector3d zp = F_[0] * Eigen::Vector3d::UnitZ();
+      return std::atan2(zp.x(), zp.z());
+    }
     return std::atan2(z.x(), z.z());
   }
 
  private:
   bool tracked(const TrackerFrame& f, int j) const {
-    return j < f.joint_count && f.tracked(j) && f.confidence[j] >= opt_.min_confidence;
+    return j < f.joint_count && f.tracked(j) && f.confidence[j] >= opt_.min_confidence &&
+           !(opt_.origin_untracked && f.position[j].x() == 0.0 && f.position[j].y() == 0.0 && f.position[j].z() == 0.0);
   }
   Eigen::Vector3d hip_mid() const { return 0.5 * (q_[kLeftHip] + q_[kRightHip]); }
   Eigen::Vector3d point_from(const Eigen::Vector3d& q, const Eigen::Vector3d& anchor_pos,

@@ -130,3 +130,24 @@ TEST_CASE("retargeting: untracked joints keep the previous rotation; mirroring s
   const V lc = pc.position[kLeftHand] - pc.position[kLeftShoulder];
   CHECK((ra - V(-lc.x(), lc.y(), lc.z())).norm() < 0.02);
 }
+
+TEST_CASE("retargeting: heading from the hip and shoulder lines, calibration finds height and floor",
+          "[controller][retarget]") {
+  const Skeleton character = synth::cmu_like(1.0);
+  const Skeleton performer = synth::cmu_like(0.8);
+  Retargeter rt(character, cmu_retarget_rig(character));
+  const auto calib = synth::stance(performer, 10, 3.0, 0.1);
+  rt.calibrate(calib.data(), static_cast<int>(calib.size()));
+  const RetargetCalibration& c = rt.calibration();
+  CHECK(c.performer_height == Approx(0.8 * rt.character_height()).epsilon(0.01));
+  CHECK(c.scale == Approx(1.25).epsilon(0.01));
+  CHECK(c.limb_length[kLeftKnee] == Approx(0.8 * 0.42).epsilon(0.01));
+  CHECK(c.floor < c.foot_height);
+  for (double yaw : {-1.0, 0.0, 0.6, 2.5}) {
+    Pose q = Pose::rest(performer);
+    synth::arms_down(performer, q);
+    q.local[0] = synth::ry(yaw);
+    rt.update(synth::sensor_frame(performer, q, 0.0, 3.0, 0.1));
+    CHECK(rt.heading() == Approx(yaw).margin(0.01));
+  }
+}
