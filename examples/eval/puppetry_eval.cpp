@@ -200,6 +200,8 @@ int main(int argc, char** argv) {
       else if (o == "--vspeed-weight") opt.config.vspeed_weight = parse_double(o, val());
       else if (o == "--speed-weight") opt.config.speed_weight = parse_double(o, val());
       else if (o == "--no-local-scale") opt.config.local_scale = false;
+      else if (o == "--hc-all-parts") opt.config.hc_parts = kAllBodyParts;
+      else if (o == "--dm-percentile") opt.config.dm_percentile = parse_double(o, val());
       else if (o == "--parts") opt.config.parts = parse_int(o, val());
       else if (o == "--balance") opt.config.balance = parse_double(o, val());
       else if (o == "--percentile") opt.config.percentile = parse_double(o, val());

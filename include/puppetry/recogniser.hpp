@@ -37,9 +37,14 @@ struct RecogniserConfig {
   int k = 9;                   ///< neighbours voting
   double balance = 0.5;        ///< vote weight (n_max / n_class)^balance; 0 = plain majority
   int part_candidates = 8;     ///< nearest windows of the recognised motion the body parts are compared with
-  double percentile = 0.95;    ///< threshold = this quantile of calibration per-part distances
+  double percentile = 0.90;    ///< HC threshold = this quantile of calibration per-part distances
+  double dm_percentile = 0.99; ///< DM threshold (a part counts towards DM beyond it), a looser quantile
   double slack = 1.0;          ///< thresholds multiplied by this
-  int dm_out_parts = 5;        ///< DM when at least this many of the 6 body parts are out of threshold
+  /// Body parts HC may hand to the performer. Head and torso (the torso part holds the root's
+  /// yaw-rate and vertical terms) differ most between subjects, so by default they only count
+  /// towards DM: measured on CMU subject-LOO they were "out" in ~10 % of genuine windows.
+  BodyPartMask hc_parts = BodyPartMask((1u << kBodyLeftArm) | (1u << kBodyRightArm) | (1u << kBodyLeftLeg) | (1u << kBodyRightLeg));
+  int dm_out_parts = 4;        ///< DM when at least this many of the 6 body parts are out of threshold
   /// Calibration neighbours come from another subject (when the motion has two in training),
   /// else another clip, else a non-overlapping window of the same clip.
   enum Calibrate { kAcrossSubject = 0, kAcrossClip = 1, kAcrossWindow = 2 } calibrate = kAcrossSubject;
@@ -55,6 +60,7 @@ struct RecogniserConfig {
     if (k < 1 || k > 64) throw Error("RecogniserConfig: k must be in 1..64");
     if (part_candidates < 1 || part_candidates > 64) throw Error("RecogniserConfig: part_candidates must be in 1..64");
     if (!(percentile > 0 && percentile <= 1)) throw Error("RecogniserConfig: percentile must be in (0, 1]");
+    if (!(dm_percentile > 0 && dm_percentile <= 1)) throw Error("RecogniserConfig: dm_percentile must be in (0, 1]");
     if (!(slack > 0)) throw Error("RecogniserConfig: slack must be > 0");
     if (dm_out_parts < 1 || dm_out_parts > kBodyPartCount + 1) throw Error("RecogniserConfig: dm_out_parts must be in 1..7");
     if (search_every < 1) throw Error("RecogniserConfig: search_every must be >= 1");
@@ -78,7 +84,8 @@ struct RecogniserModel {
   std::vector<float> time;
   std::vector<int> class_begin, class_end;  ///< column range of each motion in Y / Z
   std::vector<double> vote_weight;          ///< per motion
-  Eigen::MatrixXd threshold;                ///< motions x kBodyPartCount (squared distance, or ratio with local_scale)
+  Eigen::MatrixXd threshold;                ///< motions x kBodyPartCount (squared distance, or ratio with local_scale): HC
+  Eigen::MatrixXd dm_threshold;             ///< the same at dm_percentile: parts beyond it count towards DM
   Eigen::MatrixXd local;                    ///< kBodyPartCount x n: each window's local part scale (local_scale)
   std::vector<std::vector<int>> part_dims;  ///< per body part, its dims in Z
   std::vector<std::string> clip_names;
@@ -212,6 +219,7 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
 
   // --- calibration of the per-part thresholds
   M.threshold = Eigen::MatrixXd::Constant(I, kBodyPartCount, std::numeric_limits<double>::infinity());
+  M.dm_threshold = M.threshold;
   M.local = Eigen::MatrixXd::Ones(kBodyPartCount, n);
   const int stride = std::max(1, (n + cfg.max_calibration_windows - 1) / cfg.max_calibration_windows);
   Eigen::VectorXf dist;
@@ -287,7 +295,10 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
       }
     }
     for (int p = 0; p < kBodyPartCount; ++p)
-      if (!samples[p].empty()) M.threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.percentile);
+      if (!samples[p].empty()) {
+        M.threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.percentile);
+        M.dm_threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.dm_percentile);
+      }
   }
   // Motions without calibration samples borrow the loosest threshold of the others.
   for (int p = 0; p < kBodyPartCount; ++p) {
@@ -296,6 +307,11 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
       if (std::isfinite(M.threshold(c, p))) loosest = std::max(loosest, M.threshold(c, p));
     for (int c = 0; c < I; ++c)
       if (!std::isfinite(M.threshold(c, p))) M.threshold(c, p) = loosest > 0 ? loosest : 1e30;
+    double loosest_dm = 0;
+    for (int c = 0; c < I; ++c)
+      if (std::isfinite(M.dm_threshold(c, p))) loosest_dm = std::max(loosest_dm, M.dm_threshold(c, p));
+    for (int c = 0; c < I; ++c)
+      if (!std::isfinite(M.dm_threshold(c, p))) M.dm_threshold(c, p) = loosest_dm > 0 ? loosest_dm : 1e30;
   }
   return M;
 }
@@ -308,9 +324,7 @@ template <class Search = BruteForceSearch>
 class Recogniser {
  public:
   explicit Recogniser(std::shared_ptr<const RecogniserModel> model)
-      : model_(std::move(model)), window_(model_ ? model_->window_frames : 2), search_(*model_) {
-    if (!model_) throw Error("Recogniser: no model");
-    if (model_->size() == 0) throw Error("Recogniser: model has no windows");
+      : model_(checked(std::move(model))), window_(model_->window_frames), search_(*model_) {
     const int D = model_->features.dims();
     raw_.resize(D);
     z_.resize(D);
@@ -398,10 +412,8 @@ class Recogniser {
         best = std::min(best, M.config.local_scale ? d / M.local(p, idx_[a]) : d);
       }
       part_distance_[p] = best;
-      if (best > M.threshold(motion, p)) {
-        out_parts |= BodyPartMask(1u << p);
-        ++out_count;
-      }
+      if (best > M.threshold(motion, p)) out_parts |= BodyPartMask(1u << p);
+      if (best > M.dm_threshold(motion, p)) ++out_count;
     }
     out.motion = motion;
     out.clip = M.clip[idx_[0]];
@@ -416,6 +428,7 @@ class Recogniser {
       out.combination = 0;
       return;
     }
+    out_parts &= M.config.hc_parts;
     JointMask gu = 0;
     for (int p = 0; p < kBodyPartCount; ++p)
       if (out_parts & (1u << p)) gu |= body_part_joints(p);
@@ -433,6 +446,12 @@ class Recogniser {
   const double* part_distances() const { return part_distance_; }
 
  private:
+  static std::shared_ptr<const RecogniserModel> checked(std::shared_ptr<const RecogniserModel> m) {
+    if (!m) throw Error("Recogniser: no model");
+    if (m->size() == 0) throw Error("Recogniser: model has no windows");
+    if (m->window_frames < 2) throw Error("Recogniser: model window of " + std::to_string(m->window_frames) + " frames");
+    return m;
+  }
   int first_of(int c, int found) const {
     for (int a = 0; a < found; ++a)
       if (model_->label[idx_[a]] == c) return a;

@@ -1,0 +1,167 @@
+// HeadingFeatures (the default feature set) and MotionDatabase labelling: synthetic checks.
+#include <catch2/catch.hpp>
+
+#include <puppetry/features.hpp>
+#include <puppetry/heading_features.hpp>
+#include <puppetry/motion_database.hpp>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <limits>
+
+using namespace puppetry;
+
+namespace {
+
+TrackerFrame walker(int k, double rate = 30.0, double yaw = 0.0, Eigen::Vector3d offset = Eigen::Vector3d::Zero(),
+                    double yaw_rate = 0.0, double swing = 0.1) {
+  static const double rest[kTrackerJointCount][3] = {
+      {0, 1.65, 0},     {0, 1.45, 0},     {0.18, 1.42, 0},  {-0.18, 1.42, 0}, {0.22, 1.15, 0},
+      {-0.22, 1.15, 0}, {0.24, 0.88, 0},  {-0.24, 0.88, 0}, {0, 1.15, 0},     {0.1, 0.95, 0},
+      {-0.1, 0.95, 0},  {0.1, 0.5, 0.02}, {-0.1, 0.5, 0.02}, {0.1, 0.08, 0},  {-0.1, 0.08, 0}};
+  TrackerFrame f;
+  f.time = k / rate;
+  const double psi = yaw + yaw_rate * f.time;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (int j = 0; j < kTrackerJointCount; ++j) {
+    const double s = std::sin(6.0 * f.time + j);
+    Eigen::Vector3d p(rest[j][0], rest[j][1] + 0.02 * s, rest[j][2] + swing * s * (j % 2 ? 1 : -1));
+    p.z() += 1.2 * f.time;  // walking forward: root translation (must not matter)
+    f.position[j] = R * p + offset;
+    f.confidence[j] = 1.0f;
+  }
+  return f;
+}
+
+void features_of(const HeadingFeatures& hf, const std::vector<TrackerFrame>& frames, std::vector<double>& out) {
+  FeatureWindow w(static_cast<int>(frames.size()));
+  for (const auto& f : frames) w.push(f);
+  out.assign(static_cast<std::size_t>(hf.dims()), 0.0);
+  hf.compute(w, out.data());
+}
+
+}  // namespace
+
+TEST_CASE("HeadingFeatures: layout follows the FeatureSet concept", "[eval][features]") {
+  for (int parts = 1; parts <= 3; ++parts) {
+    HeadingFeatures hf(parts);
+    CHECK(hf.dimension() == parts * (2 * 14 * 3 + 3 + 14));
+    CHECK(hf.joint_count() == kTrackerJointCount);
+    const FeatureLayout l = layout_of(hf);
+    CHECK(l.dimension == hf.dims());
+    int globals = 0;
+    for (int d = 0; d < hf.dims(); ++d) {
+      if (hf.joint_of(d) < 0) {
+        ++globals;
+        CHECK(hf.part_of(d) == kBodyTorso);
+      } else {
+        CHECK(hf.joint_of(d) != kTorso);
+        CHECK(hf.part_of(d) == body_part_of(hf.joint_of(d)));
+      }
+    }
+    CHECK(globals == 3 * parts);
+  }
+  CHECK_THROWS_AS(HeadingFeatures(0), Error);
+}
+
+TEST_CASE("HeadingFeatures: invariant to heading and to root translation", "[eval][features]") {
+  HeadingFeatures hf(2);
+  std::vector<TrackerFrame> a, b;
+  for (int k = 0; k < 15; ++k) {
+    a.push_back(walker(k));
+    b.push_back(walker(k, 30.0, 1.3, Eigen::Vector3d(4.0, 0.0, -7.0)));
+  }
+  std::vector<double> fa, fb;
+  features_of(hf, a, fa);
+  features_of(hf, b, fb);
+  for (int d = 0; d < hf.dims(); ++d) CHECK(fa[static_cast<std::size_t>(d)] == Approx(fb[static_cast<std::size_t>(d)]).margin(1e-9));
+}
+
+TEST_CASE("HeadingFeatures: yaw rate sign (+ = turning left) and vertical velocity", "[eval][features]") {
+  HeadingFeatures hf(1);
+  std::vector<TrackerFrame> left, right, up;
+  for (int k = 0; k < 15; ++k) {
+    left.push_back(walker(k, 30.0, 0.0, Eigen::Vector3d::Zero(), 0.8, 0.0));
+    right.push_back(walker(k, 30.0, 0.0, Eigen::Vector3d::Zero(), -0.8, 0.0));
+    up.push_back(walker(k, 30.0, 0.0, Eigen::Vector3d(0, 0.5 * k / 30.0, 0)));
+  }
+  std::vector<double> fl, fr, fu;
+  features_of(hf, left, fl);
+  features_of(hf, right, fr);
+  features_of(hf, up, fu);
+  int yaw = -1, vert = -1;
+  for (int d = 0; d < hf.dims(); ++d) {
+    if (hf.block_of(d) == kBlockYawRate) yaw = d;
+    if (hf.block_of(d) == kBlockVertical) vert = d;
+  }
+  CHECK(fl[static_cast<std::size_t>(yaw)] == Approx(0.8).epsilon(0.05));
+  CHECK(fr[static_cast<std::size_t>(yaw)] == Approx(-0.8).epsilon(0.05));
+  CHECK(fu[static_cast<std::size_t>(vert)] == Approx(0.5).margin(0.15));  // + the torso's own bob
+  CHECK(std::abs(fl[static_cast<std::size_t>(vert)]) < 0.15);
+}
+
+TEST_CASE("HeadingFeatures: an untracked joint gives NaN dims and leaves the mask", "[eval][features]") {
+  HeadingFeatures hf(1);
+  FeatureWindow w(8);
+  for (int k = 0; k < 8; ++k) {
+    TrackerFrame f = walker(k);
+    if (k == 3) f.position[kLeftHand] = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    w.push(f);
+  }
+  std::vector<double> out(static_cast<std::size_t>(hf.dims()));
+  const JointMask valid = hf.compute(w, out.data());
+  CHECK_FALSE(valid & (JointMask(1) << kLeftHand));
+  for (int d = 0; d < hf.dims(); ++d) {
+    if (hf.joint_of(d) == kLeftHand) CHECK(std::isnan(out[static_cast<std::size_t>(d)]));
+    else CHECK(std::isfinite(out[static_cast<std::size_t>(d)]));
+  }
+  FeatureWindow one(4);
+  one.push(walker(0));
+  CHECK(hf.compute(one, out.data()) == 0);
+}
+
+TEST_CASE("label_source_frames: the INDEX.tsv class / segment semantics", "[eval][labels]") {
+  const std::vector<std::string> motions = {"idle", "walk_forward", "jump_low", "jump_high"};
+  std::vector<int> label;
+  std::vector<std::uint8_t> outside;
+  // segments: idle, the row's own jump class for `jump`, other = outside
+  label_source_frames(motions, "jump_high", {{"idle", 1, 10}, {"jump", 11, 20}, {"other", 21, 25}}, 30, label, outside);
+  CHECK(label[0] == 0);
+  CHECK(label[15] == 3);
+  CHECK(label[22] == kLabelNone);
+  CHECK(outside[22] == 1);
+  CHECK(label[27] == kLabelNone);  // in no segment
+  CHECK(outside[27] == 0);
+  // a row without segments is wholly its class
+  label_source_frames(motions, "walk_forward", {}, 5, label, outside);
+  for (int l : label) CHECK(l == 1);
+  // an other:... row is never scored; its `other` segments are outside the database
+  label_source_frames(motions, "other:soccer kick", {{"idle", 1, 10}, {"other", 11, 20}}, 20, label, outside);
+  CHECK(label[3] == kLabelNone);
+  CHECK(outside[3] == 0);
+  CHECK(outside[15] == 1);
+  // a jump segment in a non-jump row is not scored
+  label_source_frames(motions, "walk_forward", {{"jump", 1, 4}}, 4, label, outside);
+  CHECK(label[0] == kLabelNone);
+}
+
+TEST_CASE("MotionDatabase: windows straddling two segments are not labelled; NaN frames are errors", "[eval][labels]") {
+  const std::vector<std::string> motions = {"idle", "walk_forward"};
+  MotionDatabase<HeadingFeatures> db(motions, HeadingFeatures(1), 30.0);
+  std::vector<TrackerFrame> frames;
+  for (int k = 0; k < 40; ++k) frames.push_back(walker(k));
+  db.add_frames("a", "s1", 1, frames);
+  // relabel: frames 0-19 idle, 20-39 walk
+  for (int k = 0; k < 20; ++k) db.clips[0].source_label[static_cast<std::size_t>(k)] = 0;
+  db.build_windows(8);
+  REQUIRE(db.windows.size() == 33);
+  CHECK(db.windows[0].label == 0);      // frames 0..7
+  CHECK(db.windows[15].label == kLabelStraddle);  // frames 15..22
+  CHECK(db.windows[32].label == 1);     // frames 32..39
+  CHECK_THROWS_WITH(db.build_windows(41), Catch::Contains("longer than every clip"));
+  frames[5].position[kHead] = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  MotionDatabase<HeadingFeatures> bad(motions, HeadingFeatures(1), 30.0);
+  bad.add_frames("bad_clip", "s1", 1, frames);
+  CHECK_THROWS_WITH(bad.build_windows(8), Catch::Contains("bad_clip"));
+}
