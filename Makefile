@@ -36,5 +36,12 @@ fuzz:
 	scripts/install-deps.sh fuzz
 	BUILD=build-fuzz FUZZ_SECONDS=$(FUZZ_SECONDS) fuzz/run-fuzz.sh
 
+# Soak (issue 7): one simulated hour at 30 Hz of real clips with faults through one Controller
+# (puppetry-soak --minutes $(SOAK_MINUTES)); see docs/readme/70-reliability.md.
+SOAK_MINUTES ?= 60
+soak: configure
+	cmake --build $(BUILD) --target puppetry-soak -j $(JOBS)
+	$(BUILD)/tests/reliability/puppetry-soak --minutes $(SOAK_MINUTES)
+
 clean:
 	rm -rf $(BUILD)

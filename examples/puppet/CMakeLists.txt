@@ -1,0 +1,20 @@
+# puppetry-puppet: clip index -> recogniser + Controller -> timeline.json, character.bvh, index.html.
+# Needs nlohmann-json (recordings, timeline); live input when OpenNI2 + NiTE2 were found by
+# examples/adapters/openni (PUPPETRY_HAVE_NITE2).
+if(TARGET puppetry::json)
+  add_executable(puppetry-puppet puppet.cpp)
+  target_link_libraries(puppetry-puppet PRIVATE puppetry::puppetry puppetry::json)
+  target_include_directories(puppetry-puppet PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PUPPETRY_SOURCE_DIR}/examples
+                             ${PUPPETRY_SOURCE_DIR}/examples/viewer)
+  target_compile_definitions(puppetry-puppet PRIVATE PUPPETRY_SOURCE_DIR="${PUPPETRY_SOURCE_DIR}")
+  if(PUPPETRY_HAVE_NITE2 AND PUPPETRY_OPENNI2_LIBRARY AND PUPPETRY_NITE2_LIBRARY)
+    target_include_directories(puppetry-puppet PRIVATE ${PUPPETRY_OPENNI2_INCLUDE_DIR} ${PUPPETRY_NITE2_INCLUDE_DIR})
+    target_link_libraries(puppetry-puppet PRIVATE ${PUPPETRY_OPENNI2_LIBRARY} ${PUPPETRY_NITE2_LIBRARY})
+    target_compile_definitions(puppetry-puppet PRIVATE PUPPETRY_HAVE_NITE2=1)
+  endif()
+  if(NOT MSVC)
+    target_compile_options(puppetry-puppet PRIVATE -Wall -Wextra)
+  endif()
+else()
+  message(STATUS "puppetry: nlohmann-json not found; puppetry-puppet skipped")
+endif()

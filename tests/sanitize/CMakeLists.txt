@@ -1,0 +1,24 @@
+# Sanitizers in the suite (issue 7). `make test` (CI's only command) runs these ctest tests, each
+# of which configures, builds and runs a separate tree below this build folder (run_tree.cmake):
+#   sanitize_asan_ubsan      the whole suite under AddressSanitizer + UndefinedBehaviorSanitizer
+#                            (-DPUPPETRY_SANITIZE=ON, -O1 -g), without the tests labelled `slow`
+#                            (long real-data evaluations) or `package` (install/consumer builds);
+#                            it includes test_reliability, so the fuzz regression corpus and the
+#                            seed corpora are replayed through the fuzz entry points under ASan+UBSan
+#   sanitize_tsan_threads    test_threads (N controllers over one shared model) under
+#                            ThreadSanitizer (-DPUPPETRY_TSAN=ON), building only that target
+# Turn them off for quick runs with -DPUPPETRY_TEST_SANITIZERS=OFF (on by default when puppetry is
+# the top-level project). Both are RUN_SERIAL: they use both cores themselves.
+if(NOT PUPPETRY_TEST_SANITIZERS OR PUPPETRY_SANITIZE OR PUPPETRY_TSAN)
+  return()
+endif()
+set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_tree.cmake)
+set(_common -DSOURCE=${PUPPETRY_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER} -DJOBS=2)
+add_test(NAME sanitize_asan_ubsan
+  COMMAND ${CMAKE_COMMAND} ${_common} -DTREE=${CMAKE_BINARY_DIR}/sanitize-asan
+          "-DFLAGS=-DPUPPETRY_SANITIZE=ON" "-DCTEST_ARGS=-LE;slow|package" -P ${_run})
+add_test(NAME sanitize_tsan_threads
+  COMMAND ${CMAKE_COMMAND} ${_common} -DTREE=${CMAKE_BINARY_DIR}/sanitize-tsan
+          "-DFLAGS=-DPUPPETRY_TSAN=ON;-DPUPPETRY_BUILD_EXAMPLES=OFF" -DTARGETS=test_threads
+          "-DCTEST_ARGS=-R;^test_threads" -P ${_run})
+set_tests_properties(sanitize_asan_ubsan sanitize_tsan_threads PROPERTIES RUN_SERIAL TRUE TIMEOUT 3600 LABELS sanitize)
