@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Turns puppetry-bench's Google Benchmark JSON into the paper's Fig. 8 (Sect. 6.2.1) and a table.
 
-    plot_fig8.py BUILD/bench/bench.json --svg BUILD/bench/fig8.svg --md BUILD/bench/fig8.md \
+    plot_fig8.py BUILD/bench/bench.json [more.json ...] --svg BUILD/bench/fig8.svg --md BUILD/bench/fig8.md \
         [--machine "CPU model"]
+
+Several JSON files are merged, a case in a later file replacing the same case in an earlier one
+(e.g. a full run, then a re-run of a few cases with --benchmark_filter).
 
 Draws time per query vs number of combinations (log-log), one line per search (BM_BaselineSearch,
 BM_ExhaustiveSearch, BM_MaskSearch over N), with the paper's three points marked (its fps turned
@@ -411,12 +414,16 @@ def natural_key(s):
 
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("json")
+    ap.add_argument("json", nargs="+")
     ap.add_argument("--svg", default=None)
     ap.add_argument("--md", default=None)
     ap.add_argument("--machine", default=None, help="CPU model (default: from the JSON context)")
     a = ap.parse_args(argv)
-    context, results = load(a.json)
+    context, results = {}, {}
+    for path in a.json:
+        c, r = load(path)
+        context = context or c
+        results.update(r)
     machine = a.machine or "%s, %s CPUs at %s MHz" % (context.get("host_name", "?"), context.get("num_cpus", "?"),
                                                       context.get("mhz_per_cpu", "?"))
     figs = figures(results)
