@@ -13,6 +13,9 @@
 #include <puppetry/motion_database.hpp>
 #include <puppetry/recogniser.hpp>
 #include <puppetry/thresholds.hpp>
+#ifdef PUPPETRY_EVAL_FLANN
+#include <puppetry/flann_recogniser_search.hpp>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -62,6 +65,7 @@ struct Options {
   RecogniserConfig config;           ///< default recogniser (window_ms is used by both methods)
   MotionLabels labels = MotionLabels::paper();  ///< paper mode: active / constrained joints
   bool paper_mask_search = false;    ///< paper mode: MaskSearch instead of ExhaustiveSearch
+  bool flann = false;                ///< default mode: FlannRecogniserSearch instead of BruteForceSearch
   double paper_slack = 1.0;
   bool progress = true;
   int max_folds = 0;                 ///< 0 = all (tests bound the run)
@@ -318,12 +322,24 @@ inline Scores evaluate(LoadedData& data, const Options& opt) {
     if (f.train.empty()) continue;
     if (opt.method == Method::Default) {
       auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, f.train, opt.config));
-      Recogniser<> rec(model);
-      Intention it;
-      for (std::size_t t = 0; t < f.test.size(); ++t) {
-        rec.recognise(db.raw.col(f.test[t]).data(), it);
-        predicted[t] = it.motion;
-        mode[t] = it.mode;
+      auto run_all = [&](auto& rec) {
+        Intention it;
+        for (std::size_t t = 0; t < f.test.size(); ++t) {
+          rec.recognise(db.raw.col(f.test[t]).data(), it);
+          predicted[t] = it.motion;
+          mode[t] = it.mode;
+        }
+      };
+      if (opt.flann) {
+#ifdef PUPPETRY_EVAL_FLANN
+        Recogniser<FlannRecogniserSearch> rec(model);
+        run_all(rec);
+#else
+        throw Error("--search flann: this build has no FLANN (puppetry::flann)");
+#endif
+      } else {
+        Recogniser<> rec(model);
+        run_all(rec);
       }
     } else {
       // Paper reference: motions without training windows in this fold cannot be in the table;

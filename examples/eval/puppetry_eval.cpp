@@ -237,6 +237,7 @@ int main(int argc, char** argv) {
       if (!(search.empty() || search == "brute" || search == "flann"))
         usage_error("--search in default mode: brute or flann");
       if (!labels_path.empty()) opt.labels = read_labels_json(labels_path);
+      opt.flann = search == "flann";
     }
     opt.config.validate();
     if (train.empty()) train.push_back(PUPPETRY_EVAL_DEFAULT_DATA "/cmu/INDEX.tsv");
