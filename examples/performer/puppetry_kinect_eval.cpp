@@ -15,12 +15,13 @@ const char* kUsage =
     "  --cmu INDEX.tsv        CMU clip index [$PUPPETRY_DATA/cmu/INDEX.tsv]\n"
     "  --mimicry MIMICRY.tsv  Kinect label index [$PUPPETRY_DATA/kinect/MIMICRY.tsv]\n"
     "  --subject S            hold out only subject S (repeatable)\n"
-    "  ablation: --no-tilt --no-proportions --no-heading-filter --no-height-filter --no-examples\n"
+    "  --proportions          map each subject's standing pose onto the CMU idle pose (off by default)\n"
+    "  ablation: --no-tilt --no-heading-filter --no-height-filter --no-examples\n"
     "            --no-standing-examples --no-performer-thresholds --no-hysteresis\n"
     "  --percentile Q         per-part threshold quantile on the tracker windows [0.99]\n"
     "  --slack S              per-part threshold factor [1]\n"
     "  --off S                hysteresis: seconds back within threshold before the clip drives a part [0.5]\n"
-    "  --on S                 hysteresis: seconds out of threshold before the performer drives a part [0.1]\n"
+    "  --on S                 hysteresis: seconds out of threshold before the performer drives a part [0.3]\n"
     "  --window-ms MS --k N --dm-parts N   recogniser levers\n"
     "  --per-subject          print every fold\n"
     "  --diag                 recognised motions and HC parts per category\n"
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
       else if (o == "--subject") opt.only_subjects.push_back(val());
       else if (o == "--no-tilt") opt.tilt = false;
       else if (o == "--no-proportions") opt.proportions = false;
+      else if (o == "--proportions") opt.proportions = true;
       else if (o == "--no-heading-filter") opt.stabilise_heading = false;
       else if (o == "--no-height-filter") opt.stabilise_height = false;
       else if (o == "--no-examples") opt.examples = false;

@@ -166,11 +166,14 @@ std::vector<int> teach(MotionDatabase<Features>& db, const std::string& motion_n
 /// `performer_clip` from at least two subjects, the threshold of each body part becomes the
 /// `percentile` quantile (x slack) of the part distance of those windows to the nearest of
 /// the motion's `part_candidates` nearest training windows of another subject (the runtime
-/// rule). Other motions keep their thresholds. Returns the number of motions recalibrated.
+/// rule); the DM threshold (RecogniserModel::dm_threshold) likewise at `dm_percentile` (default:
+/// the larger of `percentile` and the model's config.dm_percentile). Other motions keep their
+/// thresholds. Returns the number of motions recalibrated.
 template <class Features>
 int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Features>& db,
-                                   const std::vector<std::uint8_t>& performer_clip, double percentile = 0.95,
-                                   double slack = 1.0, int max_samples = 2000) {
+                                   const std::vector<std::uint8_t>& performer_clip, double percentile = 0.99,
+                                   double slack = 1.0, int max_samples = 2000, double dm_percentile = -1.0) {
+  if (dm_percentile < 0) dm_percentile = std::max(percentile, M.config.dm_percentile);
   const int n = M.size();
   std::vector<int> subj(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) subj[static_cast<std::size_t>(i)] = db.windows[static_cast<std::size_t>(M.db_window[static_cast<std::size_t>(i)])].subject;
@@ -223,8 +226,10 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
       }
     }
     for (int p = 0; p < kBodyPartCount; ++p)
-      if (!samples[static_cast<std::size_t>(p)].empty())
+      if (!samples[static_cast<std::size_t>(p)].empty()) {
         M.threshold(c, p) = slack * detail::quantile(samples[static_cast<std::size_t>(p)], percentile);
+        M.dm_threshold(c, p) = slack * detail::quantile(samples[static_cast<std::size_t>(p)], dm_percentile);
+      }
     ++done;
   }
   return done;
@@ -233,9 +238,9 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
 /// Options of PartHysteresis.
 struct PartHysteresisOptions {
   bool enabled = true;
-  double on = 0.1;    ///< s a part must be out of threshold before it becomes performer-driven
+  double on = 0.3;    ///< s a part must be out of threshold before it becomes performer-driven
   double off = 0.5;   ///< s it must be back within threshold before the clip drives it again
-  int dm_parts = 5;   ///< DM when at least this many parts are performer-driven (RecogniserConfig::dm_out_parts)
+  int dm_parts = 4;   ///< DM when at least this many parts are performer-driven (set it to RecogniserConfig::dm_out_parts)
 };
 
 /// Per-body-part hysteresis on the DM / HC decision (runtime, allocation-free): each part's

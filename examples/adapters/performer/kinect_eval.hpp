@@ -34,7 +34,7 @@ inline std::vector<std::string> nine_motions() {
 struct KinectEvalOptions {
   RecogniserConfig config;
   bool tilt = true;               ///< standing-calibration tilt correction
-  bool proportions = true;        ///< standing pose -> database idle pose
+  bool proportions = false;       ///< standing pose -> database idle pose (measured: hurts once tracker examples are in training)
   bool stabilise_heading = true;  ///< heading filter
   bool stabilise_height = true;   ///< root height filter
   bool examples = true;           ///< other subjects' mimicry examples in training
@@ -42,7 +42,7 @@ struct KinectEvalOptions {
   bool performer_thresholds = true;  ///< per-part thresholds from the tracker windows
   double threshold_percentile = 0.99;
   double threshold_slack = 1.0;
-  PartHysteresisOptions hysteresis;
+  PartHysteresisOptions hysteresis;  // on 0.3 s, off 0.5 s
   StabiliserOptions stabiliser;
   std::vector<std::string> only_subjects;  ///< hold out only these (tests); empty = all
   bool progress = true;
@@ -174,7 +174,9 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
       PerformerInput input(it != res.calibrations.end() ? it->second.calibration : PerformerCalibration{}, so);
       input.set_stabilise(stabilise);
       PreparedFrames p = r.frames;
-      PartHysteresis hyst(opt.hysteresis);
+      PartHysteresisOptions ho = opt.hysteresis;
+      ho.dm_parts = opt.config.dm_out_parts;
+      PartHysteresis hyst(ho);
       // waving arms and activity per row
       std::map<int, BodyPartMask> wave_arms;
       std::map<int, double> row_activity;
