@@ -217,5 +217,36 @@ std::vector<int> add_mimicry_examples(MotionDatabase<Features>& db, const Mimicr
   return added;
 }
 
+/// One call for a program's `--mimicry INDEX.tsv` (offline): loads the index, calibrates every
+/// person on their standing frames (pose map off by default: measured better with examples),
+/// adds their examples to `db` (persons whose subject equals `exclude_subject` left out) and
+/// returns which clips of `db` are performer clips, for calibrate_performer_thresholds() after
+/// db.build_windows() and train_recogniser().
+struct MimicryTraining {
+  std::vector<std::uint8_t> performer_clip;  ///< per clip of db
+  std::map<std::string, PersonCalibration> calibrations;
+  int clips_added = 0;
+};
+template <class Features>
+MimicryTraining add_mimicry_index(MotionDatabase<Features>& db, const std::string& tsv, const std::string& exclude_subject = "",
+                                  const ExampleOptions& examples = {}, CalibrationOptions calibration = [] {
+                                    CalibrationOptions c;
+                                    c.proportions = false;
+                                    return c;
+                                  }(),
+                                  const StabiliserOptions& stabiliser = {}) {
+  MimicrySet set = load_mimicry(tsv, MimicryOptions{db.rate});
+  MimicryTraining t;
+  BodyProportions idle;
+  if (calibration.proportions) idle = database_idle_proportions(db);
+  t.calibrations = calibrate_persons(set, calibration.proportions ? &idle : nullptr, calibration);
+  const auto added = add_mimicry_examples(db, set, t.calibrations, [&](const std::string& s) { return s != exclude_subject; },
+                                          examples, stabiliser, true);
+  t.performer_clip.assign(db.clips.size(), 0);
+  for (int c : added) t.performer_clip[static_cast<std::size_t>(c)] = 1;
+  t.clips_added = static_cast<int>(added.size());
+  return t;
+}
+
 }  // namespace performer
 }  // namespace puppetry
