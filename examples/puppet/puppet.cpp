@@ -111,10 +111,10 @@ int play(const Args& a, const puppet::Database& db, R recogniser, puppet::Perfor
 #ifdef PUPPETRY_HAVE_NITE2
     static volatile std::sig_atomic_t stop = 0;
     std::signal(SIGINT, [](int) { stop = 1; });
-    openni::Session session(a.uri);
-    openni::NiteSource nite(session);
-    FollowedBody<openni::NiteSource> one(nite);
-    NormalisedSource<FollowedBody<openni::NiteSource>> in(one);
+    puppetry::openni::Session session(a.uri);
+    puppetry::openni::NiteSource nite(session);
+    FollowedBody<puppetry::openni::NiteSource> one(nite);
+    NormalisedSource<FollowedBody<puppetry::openni::NiteSource>> in(one);
     std::printf("puppetry-puppet: stand still facing the sensor for a second (calibration), then perform; Ctrl-C ends\n");
     TrackerFrame f;
     while (!stop && in.next(f)) p.step(f, in.window_reset());

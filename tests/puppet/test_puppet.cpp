@@ -1,0 +1,238 @@
+// puppetry-puppet end to end (issue 5 "Done when"): the shipped demo (no ../shared data), real
+// CMU clips with the performer simulator (walk -> MC, spliced arm -> HC, body size), real Kinect
+// recordings (a bounded subset; scripts/puppet-kinect-table.sh runs them all), and the error paths.
+// Runs the built program, reads what it wrote.
+#include "test_data.hpp"
+
+#include <adapters/bvh/bvh.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace puppetry;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(PUPPETRY_BINARY_DIR) / "tests" / "puppet" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string q(const fs::path& p) { return "\"" + p.string() + "\""; }
+
+/// Runs the program with `args` (PUPPETRY_DATA pointed at `data`); returns the exit status and
+/// leaves stdout + stderr in `log`.
+int puppet(const std::string& args, const fs::path& log, const fs::path& data = {}) {
+  std::string cmd = data.empty() ? "" : "PUPPETRY_DATA=" + q(data) + " ";
+  cmd += "timeout 300 " + q(PUPPETRY_PUPPET_EXE) + " " + args + " > " + q(log) + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(slurp(p)); }
+
+/// Share of frames with this mode (and motion, unless empty).
+double share(const nlohmann::json& timeline, const std::string& mode, const std::string& motion = "",
+             const std::string& part = "") {
+  long n = 0, k = 0;
+  for (const auto& e : timeline) {
+    ++n;
+    if (e["mode"] != mode || (!motion.empty() && e["motion"] != motion)) continue;
+    if (!part.empty()) {
+      bool has = false;
+      for (const auto& p : e["user_parts"]) has = has || p == part;
+      if (!has) continue;
+    }
+    ++k;
+  }
+  return n ? double(k) / n : 0.0;
+}
+
+std::string find_chromium() {
+  for (const char* name : {"chromium", "chromium-browser", "google-chrome", "google-chrome-stable"})
+    if (std::system((std::string("command -v ") + name + " > /dev/null 2>&1").c_str()) == 0) return name;
+  return "";
+}
+
+std::string chromium_cmd(const std::string& exe, const fs::path& profile, const std::string& what, const std::string& url,
+                         const fs::path& log) {
+  return "timeout 120 " + exe +
+         " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking"
+         " --disable-component-update --disable-sync --user-data-dir=" + q(profile) +
+         " --enable-logging=stderr --v=0 --window-size=1280,800 " + what + " \"" + url + "\" 2> " + q(log);
+}
+
+}  // namespace
+
+TEST_CASE("the demo command on the shipped material: recogniser-decided DM, MC and HC, BVH, page", "[puppet][demo]") {
+  const fs::path empty = fresh_dir("no-data");
+  const fs::path bin = fs::path(PUPPETRY_BINARY_DIR);
+  const fs::path out = bin / "demo";
+  fs::remove_all(out);
+  const fs::path log = fresh_dir("demo-log") / "run.log";
+  // The demo command itself (scripts/run-demo.sh), without ../shared: the shipped database.
+  const std::string cmd = "PUPPETRY_DATA=" + q(empty) + " timeout 300 " + q(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "run-demo.sh") +
+                          " " + q(bin) + " > " + q(log) + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  INFO(slurp(log));
+  REQUIRE(rc == 0);
+  CHECK(slurp(log).find("data/demo/INDEX.tsv") != std::string::npos);
+  CHECK(slurp(log).find(out.string() + "/index.html") != std::string::npos);
+  const auto timeline = read_json(out / "timeline.json");
+  REQUIRE(timeline.size() == 1530);  // 51 s at 30 Hz
+  for (const auto& e : timeline) {
+    REQUIRE(e.contains("t"));
+    REQUIRE(e["root"].size() == 3);
+    REQUIRE(e["user_parts"].is_array());
+  }
+  // The three modes, as the recogniser decided them (the program never reads the truth to decide).
+  CHECK(share(timeline, "MC") > 0.3);
+  CHECK(share(timeline, "HC") > 0.02);
+  CHECK(share(timeline, "DM") > 0.02);
+  CHECK(share(timeline, "MC", "walk_forward") > 0.05);
+  CHECK(share(timeline, "MC", "run_forward") > 0.05);
+  CHECK(share(timeline, "MC", "idle") > 0.1);
+  // Agreement with performer.tsv, per segment (printed; most frames overall).
+  const auto summary = read_json(out / "summary.json");
+  for (const auto& s : summary["segments"])
+    WARN(s["mode"].get<std::string>() << " " << s["motion"].get<std::string>() << " " << s["t0"].get<double>() << "-"
+                                      << s["t1"].get<double>() << " s: " << 100 * s["agree"].get<double>() << " %");
+  CHECK(summary["agreement"].get<double>() > 0.5);
+  // character.bvh reads back with the project's reader.
+  const Clip c = bvh::read_bvh((out / "character.bvh").string());
+  CHECK(c.frame_count() == 1530);
+  CHECK(c.skeleton.size() == 31);
+  CHECK(c.fps == Approx(30.0));
+  // ... and imports into Blender (headless; skipped without blender): 31 bones, 1530 frames.
+  if (std::system("command -v blender > /dev/null 2>&1") == 0) {
+    const fs::path blog = fresh_dir("blender") / "blender.log";
+    std::system(("cd " + q(blog.parent_path()) + " && timeout 300 blender -b --python " +
+                 q(fs::path(PUPPETRY_SOURCE_DIR) / "tests" / "io" / "blender_import.py") + " -- " + q(out / "character.bvh") +
+                 " 31 1530 > " + q(blog) + " 2>&1").c_str());
+    INFO(slurp(blog));
+    CHECK(slurp(blog).find("PUPPETRY_BLENDER_OK") != std::string::npos);
+  } else {
+    WARN("SKIPPED: blender not found; character.bvh not imported into Blender");
+  }
+  // index.html renders in headless Chromium: status ok, no console errors, both figures drawn.
+  const std::string html = slurp(out / "index.html");
+  CHECK(html.find("ground truth") != std::string::npos);
+  for (const char* bad : {"http://", "https://", "<link", "src="}) CHECK(html.find(bad) == std::string::npos);
+  const std::string exe = find_chromium();
+  if (exe.empty()) {
+    WARN("SKIPPED: chromium not found on PATH; the page was not rendered");
+    return;
+  }
+  const fs::path dir = fresh_dir("browser");
+  const std::string url = "file://" + (out / "index.html").string() + "#t=15&paused";
+  const fs::path dom = dir / "dom.html", log1 = dir / "dom.log", shot = dir / "shot.png", log2 = dir / "shot.log";
+  REQUIRE(std::system((chromium_cmd(exe, dir / "p1", "--dump-dom", url, log1) + " > " + q(dom)).c_str()) == 0);
+  CHECK(slurp(dom).find("id=\"status\">ok frames=") != std::string::npos);
+  REQUIRE(std::system(chromium_cmd(exe, dir / "p2", "--screenshot=" + q(shot), url, log2).c_str()) == 0);
+  for (const fs::path& lg : {log1, log2}) {
+    CHECK(slurp(lg).find("Uncaught") == std::string::npos);
+    CHECK(slurp(lg).find("CONSOLE") == std::string::npos);
+  }
+  if (std::system("command -v python3 > /dev/null 2>&1") != 0) return;
+  const fs::path counts = dir / "counts.txt";
+  REQUIRE(std::system(("python3 " + q(fs::path(PUPPETRY_SOURCE_DIR) / "tests" / "demo" / "png_figures.py") + " " + q(shot) +
+                       " 90 680 > " + q(counts)).c_str()) == 0);
+  int left = 0, right = 0, w = 0, h = 0;
+  REQUIRE(std::sscanf(slurp(counts).c_str(), "left=%d right=%d width=%d height=%d", &left, &right, &w, &h) == 4);
+  INFO("performer pixels " << left << ", character pixels " << right);
+  CHECK(left > 300);
+  CHECK(right > 300);
+}
+
+TEST_CASE("real CMU clips: a walk is MC walk, a spliced arm is HC with that arm, body size does not matter", "[puppet][cmu]") {
+  const fs::path cmu = puppetry_test::cmu_dir();
+  PUPPETRY_REQUIRE_DATA(cmu, "CMU clips");
+  const std::string db = "--database " + q(cmu / "INDEX.tsv") + " --quiet";
+  const std::string walk = "--performer-asf " + q(cmu / "16" / "16.asf") + " --performer-amc " + q(cmu / "16" / "16_15.amc");
+  const std::string arm = " --splice right_arm=" + q(cmu / "16" / "16_35.amc");  // a run: the arm pumps, elbow bent
+  struct Case {
+    std::string name, args;
+  };
+  for (const Case& c : {Case{"walk", walk}, Case{"walk-0.6", walk + " --scale 0.6"}, Case{"walk-1.2", walk + " --scale 1.2"}}) {
+    const fs::path out = fresh_dir("cmu-" + c.name);
+    REQUIRE(puppet(c.args + " " + db + " --out " + q(out), out / "log.txt") == 0);
+    const auto t = read_json(out / "timeline.json");
+    const double mc = share(t, "MC", "walk_forward");
+    WARN(c.name << ": MC walk_forward " << 100 * mc << " % of " << t.size() << " frames");
+    CHECK(mc > 0.5);
+  }
+  for (const Case& c : {Case{"hc", walk + arm}, Case{"hc-0.6", walk + arm + " --scale 0.6"}, Case{"hc-1.2", walk + arm + " --scale 1.2"}}) {
+    const fs::path out = fresh_dir("cmu-" + c.name);
+    REQUIRE(puppet(c.args + " " + db + " --out " + q(out), out / "log.txt") == 0);
+    const auto t = read_json(out / "timeline.json");
+    const double hc = share(t, "HC", "walk_forward", "right_arm");
+    WARN(c.name << ": HC walk_forward with right_arm performer-driven " << 100 * hc << " % of " << t.size() << " frames");
+    CHECK(hc > 0.5);
+  }
+}
+
+TEST_CASE("real Kinect recordings run end to end with finite output (subset)", "[puppet][kinect]") {
+  const fs::path k = puppetry_test::kinect_dir();
+  PUPPETRY_REQUIRE_DATA(k, "Kinect recordings");
+  const std::string db = "--database " + q(fs::path(PUPPETRY_SOURCE_DIR) / "data" / "demo" / "INDEX.tsv") + " --no-mimicry --quiet";
+  for (const auto& [format, file] : std::map<std::string, std::string>{{"utkinect", "utkinect_action3d/joints_s01_e01.txt"},
+                                                                      {"msr-action3d", "msr_action3d/a16_s01_e01_skeleton3D.txt"}}) {
+    const fs::path out = fresh_dir("kinect-" + format);
+    REQUIRE(puppet("--kinect-dataset " + format + " " + q(k / file) + " " + db + " --out " + q(out), out / "log.txt") == 0);
+    const auto s = read_json(out / "summary.json");
+    CHECK(s["finite"].get<bool>());
+    CHECK(s["frames"].get<long>() > 30);
+    const std::string text = slurp(out / "timeline.json");
+    CHECK(text.find("nan") == std::string::npos);
+    CHECK(text.find("null") == std::string::npos);
+  }
+}
+
+TEST_CASE("clear errors with exit status 1", "[puppet][errors]") {
+  const fs::path dir = fresh_dir("errors");
+  const fs::path log = dir / "log.txt";
+  const std::string demo = "--database " + q(fs::path(PUPPETRY_SOURCE_DIR) / "data" / "demo" / "INDEX.tsv") + " --out " + q(dir / "out");
+  CHECK(puppet("", log) == 1);
+  CHECK(slurp(log).find("no performer given") != std::string::npos);
+  CHECK(puppet("--bogus", log) == 1);
+  CHECK(slurp(log).find("unknown argument '--bogus'") != std::string::npos);
+  CHECK(puppet("--recording", log) == 1);
+  CHECK(slurp(log).find("needs a value") != std::string::npos);
+  CHECK(puppet("--recording " + q(dir / "missing.jsonl") + " " + demo, log) == 1);
+  CHECK(slurp(log).find("missing.jsonl: recording not found") != std::string::npos);
+  std::ofstream(dir / "bad.jsonl") << "{\"format\":\"puppetry-recording\",\"version\":1}\n{\"t\":oops}\n";
+  CHECK(puppet("--recording " + q(dir / "bad.jsonl") + " " + demo, log) == 1);
+  CHECK(slurp(log).find("bad.jsonl") != std::string::npos);
+  std::ofstream(dir / "not.jsonl") << "hello\n";
+  CHECK(puppet("--recording " + q(dir / "not.jsonl") + " " + demo, log) == 1);
+  CHECK(puppet("--recording " + q(fs::path(PUPPETRY_SOURCE_DIR) / "data" / "demo" / "performer.jsonl") + " --database " +
+                   q(dir / "nope.tsv"),
+               log) == 1);
+  CHECK(slurp(log).find("nope.tsv") != std::string::npos);
+  CHECK(puppet("--kinect-dataset kinect2 x.txt", log) == 1);
+  CHECK(puppet("--recording a.jsonl --scale 0.5", log) == 1);
+  CHECK(puppet("--performer-asf x.asf", log) == 1);
+  CHECK(puppet("--recording a.jsonl --mode fancy", log) == 1);
+  CHECK(puppet("--performer-asf " + q(dir / "x.asf") + " --performer-amc " + q(dir / "x.amc") + " " + demo, log) == 1);
+  CHECK(slurp(log).find("not found") != std::string::npos);
+  for (const std::string& line : {std::string("--help")}) CHECK(puppet(line, log) == 0);
+  CHECK(slurp(log).find("usage: puppetry-puppet") != std::string::npos);
+  // Never a crash: every failure above printed one "error:" line.
+}
