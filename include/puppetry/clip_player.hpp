@@ -420,7 +420,9 @@ class ClipPlayer {
   void start(int motion, int clip, double clip_time) {
     const MotionInfo& m = motions_[motion];
     if (m.clips.empty()) return;
-    if (clip < 0 || motion_of_clip_[clip] != motion) clip = m.clips[0];
+    // The recogniser's clip index may come from another clip list (its database's): only a clip
+    // of this library that belongs to `motion` is taken, anything else plays the motion's first.
+    if (clip < 0 || clip >= static_cast<int>(motion_of_clip_.size()) || motion_of_clip_[clip] != motion) clip = m.clips[0];
     if (m.one_shot) {
       latch_ = motion;
       if (count_ > 0 && !motions_[layers_[count_ - 1].motion].one_shot) before_one_shot_ = layers_[count_ - 1].motion;

@@ -140,3 +140,16 @@ TEST_CASE("reliability: a second person in view", "[reliability][faults]") {
 TEST_CASE("reliability: the whole skeleton jumps by metres", "[reliability][faults]") {
   check(span(Fault::kJump), 2.0);
 }
+
+TEST_CASE("reliability: a recogniser clip index outside the library plays the motion's first clip", "[reliability]") {
+  // The default Recogniser names clips of its training database, which need not be the motion
+  // library's list (the rig trains on 6 clips, the library holds 4): ClipPlayer::start used to
+  // index motion_of_clip_ with it unchecked (heap read past the end).
+  const Skeleton s = synth::cmu_like();
+  const MotionLibrary lib = synth::library(s);
+  ClipPlayer p(s, lib, {});
+  p.request(synth::kWalk, static_cast<int>(lib.clips.size()) + 5, 0.5);
+  p.update(1.0 / 30.0);
+  CHECK(p.clip() == lib.motions[synth::kWalk].clips[0]);
+  CHECK(p.pose().valid());
+}
