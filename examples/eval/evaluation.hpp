@@ -297,7 +297,13 @@ inline Scores evaluate(LoadedData& data, const Options& opt) {
     db.features = HeadingFeatures(opt.config.parts, db.rate);
     db.window_frames = 0;
   }
-  if (db.window_frames != W) db.build_windows(W);
+  if (db.window_frames != W) {
+    db.build_windows(W);
+    for (const auto& c : db.clips)
+      if (static_cast<int>(c.frames.size()) < W && opt.progress)
+        std::fprintf(stderr, "puppetry-eval: clip '%s' (%zu frames at %.0f Hz) is shorter than the %d-frame window: no windows from it\n",
+                     c.name.c_str(), c.frames.size(), db.rate, W);
+  }
   std::vector<Fold> folds = make_folds(data, opt.protocol);
   if (opt.max_folds > 0 && static_cast<int>(folds.size()) > opt.max_folds) {
     // keep an even spread of folds
