@@ -416,11 +416,13 @@ class Puppet {
   Puppet(const Database& d, R recogniser, bool quiet, ControllerOptions opt = options())
       : ctl_(d.character, d.library, std::move(recogniser), opt), names_(motion_names()), quiet_(quiet) {}
 
-  /// The Controller's defaults, except that joints a Kinect SDK only inferred (MSR Action3D's
-  /// confidence 0 -> 0.2, good positions: docs/readme/50-inputs.md) count as tracked.
+  /// The Controller's defaults, except that every joint the tracker reports with a non-zero
+  /// confidence counts as tracked: Kinect SDKs' inferred joints have good positions (MSR
+  /// Action3D's c = 0 -> 0.2, docs/readme/50-inputs.md), and some MSR files give the whole
+  /// upper body confidences of 0.01-0.1 throughout (a16_s03_e01).
   static ControllerOptions options() {
     ControllerOptions o;
-    o.retarget.min_confidence = 0.15;
+    o.retarget.min_confidence = 0.001f;
     return o;
   }
 
