@@ -14,7 +14,6 @@
 #include <puppetry/exhaustive_search.hpp>
 #include <puppetry/mask_search.hpp>
 
-#include "proposals/blocked_exhaustive.hpp"
 #endif
 
 namespace pb = puppetry_bench;
@@ -83,8 +82,6 @@ const bool registered = [] {
   using Mk = puppetry::MaskSearch<float>;
   pb::register_sweep("BM_ExhaustiveSearch", pb::Sweep::Joints, BM_Library<Ex, pb::Sweep::Joints>);
   pb::register_sweep("BM_MaskSearch", pb::Sweep::Joints, BM_Library<Mk, pb::Sweep::Joints>);
-  // A proposal for exhaustive_search.hpp (proposals/blocked_exhaustive.hpp), same answers.
-  pb::register_sweep("BM_ProposalBlockedExhaustive", pb::Sweep::Joints, BM_Library<pb::BlockedExhaustiveSearch<float>, pb::Sweep::Joints>);
   pb::register_sweep("BM_ExhaustiveSearch_Motions", pb::Sweep::Motions, BM_Library<Ex, pb::Sweep::Motions>);
   pb::register_sweep("BM_MaskSearch_Motions", pb::Sweep::Motions, BM_Library<Mk, pb::Sweep::Motions>);
 #endif

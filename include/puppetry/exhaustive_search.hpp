@@ -16,12 +16,22 @@ namespace puppetry {
 ///                   smaller d = d_p/σp + d_v/σv; on equal ratio and equal d the lower table
 ///                   index (motions are visited in ascending order; within a motion only one
 ///                   entry, its largest valid S, can reach the motion's best ratio).
-/// No valid entry → index 0 (DM). Per motion, pass 1 computes the d_p and d_v sums of every
-/// entry (subset sums by rank: sum[r] = sum[r without its lowest bit] + e[lowest bit], i.e. the
-/// joints of S added from the highest to the lowest, exactly as MaskSearch adds them); pass 2
-/// tests every entry's validity and ratio, highest rank first. So the cost grows with the table
-/// as in the paper (Fig. 8); the scratch for one motion's 2^|active| sums is allocated at
-/// construction. run() does not allocate; one object per thread (it owns scratch).
+/// No valid entry → index 0 (DM). A motion's entries (ranks 0 .. 2^|active|−1, rank 0 the empty
+/// set) are walked in blocks of 8 consecutive ranks b..b+7 (b a multiple of 8). Per block:
+///   * the block base's d_p / d_v sums by the rank recurrence sum[b] = sum[b without its lowest
+///     bit] + e[lowest bit of b] (b without its lowest bit is again a block base, so only bases are
+///     stored: the scratch holds 2^|active| / 8 + 1 pairs for the largest motion, allocated at
+///     construction);
+///   * one mask test: an entry is valid iff its rank ⊆ in(i), so if b ⊄ in(i) none of the 8 is
+///     and the block is rejected there;
+///   * otherwise the block's other 7 sums are formed in registers exactly as the recurrence
+///     would (s1 = s0 + e0, s2 = s0 + e1, s3 = s2 + e0, s4 = s0 + e2, ...), and only its valid
+///     entries b | l, l ⊆ in(i) & 7, get the ratio test and, if still competitive, d.
+/// The joints of S are thus always added from the highest to the lowest, exactly as MaskSearch
+/// adds them (bit-identical distances). Every block of every motion is visited, so the cost
+/// still grows linearly with the table as in the paper (Fig. 8), about one base sum and one mask
+/// test per 8 entries, plus the valid blocks' in-register sums. run() does not allocate; one
+/// object per thread (it owns scratch).
 template <class S = float>
 class ExhaustiveSearch {
  public:
@@ -32,7 +42,7 @@ class ExhaustiveSearch {
     e_p_.resize(static_cast<std::size_t>(model_->slots()));
     e_v_.resize(e_p_.size());
     in_.resize(static_cast<std::size_t>(model_->motions()));
-    const std::size_t n = std::size_t(1) << model_->max_active();
+    const std::size_t n = (std::size_t(1) << model_->max_active()) / 8 + 1;  // block bases
     sum_p_.resize(n);
     sum_v_.resize(n);
   }
@@ -47,39 +57,63 @@ class ExhaustiveSearch {
     const CombinationTable& table = m.table();
     int best = 0, best_n = 0, best_a = 1;
     S best_d = std::numeric_limits<S>::infinity(), best_sp = S(0), best_sv = S(0);
-    S* const sp = sum_p_.data();
+    S* const sp = sum_p_.data();  // sp[b / 8]: the sums of block base b
     S* const sv = sum_v_.data();
-    sp[0] = S(0);
-    sv[0] = S(0);
+    static constexpr int pc8[8] = {0, 1, 1, 2, 1, 2, 2, 3};
     for (int i = 0; i < m.motions(); ++i) {
       const S* const ep = e_p_.data() + m.slot_offset(i);
       const S* const ev = e_v_.data() + m.slot_offset(i);
       const int a = m.slot_offset(i + 1) - m.slot_offset(i);
       const std::uint32_t in = in_[static_cast<std::size_t>(i)];
-      const std::uint32_t count = (std::uint32_t(1) << a) - 1u;
+      const std::uint32_t total = std::uint32_t(1) << a;  // ranks 0 .. total-1; rank 0 = empty set
       const int base = table.offset(i) - 1;
-      // Pass 1: the d_p / d_v sums of every subset, by rank.
-      for (std::uint32_t r = 1; r <= count; ++r) {
-        const std::uint32_t rest = r & (r - 1u);
-        const int low = ctz_u32(r);
-        sp[r] = sp[rest] + ep[low];
-        sv[r] = sv[rest] + ev[low];
-      }
-      // Pass 2: every entry, highest rank first (a motion's largest valid S comes before its
-      // subsets, which then fail the cheap ratio test instead of computing d).
-      for (std::uint32_t r = count; r >= 1; --r) {
-        if (r & ~in) continue;  // a joint of S out of threshold, or the gate failed
-        const int n = popcount_u32(r);
-        const long lhs = long(n) * best_a, rhs = long(best_n) * a;
-        if (lhs < rhs) continue;
-        const S d = m.combined(sp[r], sv[r], n);
-        if (lhs > rhs || d < best_d) {
-          best = base + static_cast<int>(r);
-          best_n = n;
-          best_a = a;
-          best_d = d;
-          best_sp = sp[r];
-          best_sv = sv[r];
+      S e0p = S(0), e0v = S(0), e1p = S(0), e1v = S(0), e2p = S(0), e2v = S(0);
+      if (a > 0) { e0p = ep[0]; e0v = ev[0]; }
+      if (a > 1) { e1p = ep[1]; e1v = ev[1]; }
+      if (a > 2) { e2p = ep[2]; e2v = ev[2]; }
+      const std::uint32_t lmask = total < 8 ? total - 1u : 7u;
+      const std::uint32_t inl = in & lmask;
+      for (std::uint32_t b = 0; b < total; b += 8) {
+        S p0 = S(0), v0 = S(0);
+        if (b != 0) {
+          const std::uint32_t rest = b & (b - 1u);  // again a multiple of 8
+          const int low = ctz_u32(b);
+          p0 = sp[rest >> 3] + ep[low];
+          v0 = sv[rest >> 3] + ev[low];
+        }
+        sp[b >> 3] = p0;
+        sv[b >> 3] = v0;
+        if (b & ~in) continue;  // every entry of the block holds an out-of-threshold joint
+        const S p1 = p0 + e0p, v1 = v0 + e0v;
+        const S p2 = p0 + e1p, v2 = v0 + e1v;
+        const S p3 = p2 + e0p, v3 = v2 + e0v;
+        const S p4 = p0 + e2p, v4 = v0 + e2v;
+        const S p5 = p4 + e0p, v5 = v4 + e0v;
+        const S p6 = p4 + e1p, v6 = v4 + e1v;
+        const S p7 = p6 + e0p, v7 = v6 + e0v;
+        const S P[8] = {p0, p1, p2, p3, p4, p5, p6, p7}, V[8] = {v0, v1, v2, v3, v4, v5, v6, v7};
+        const int nb = popcount_u32(b);
+        for (std::uint32_t l = inl;; l = (l - 1u) & inl) {  // the valid entries b | l, l ⊆ in & 7
+          const std::uint32_t r = b | l;
+          if (r != 0) {
+            const int n = nb + pc8[l];
+            const long lhs = long(n) * best_a, rhs = long(best_n) * a;
+            if (lhs >= rhs) {
+              const S d = m.combined(P[l], V[l], n);
+              const int index = base + static_cast<int>(r);
+              // Equal ratio and equal d: the lower index (within a motion only S = in(i) reaches
+              // its best ratio, so this only keeps an earlier motion's entry).
+              if (lhs > rhs || d < best_d || (d == best_d && index < best)) {
+                best = index;
+                best_n = n;
+                best_a = a;
+                best_d = d;
+                best_sp = P[l];
+                best_sv = V[l];
+              }
+            }
+          }
+          if (l == 0) break;
         }
       }
     }
