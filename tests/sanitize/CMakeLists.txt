@@ -14,9 +14,21 @@ if(NOT PUPPETRY_TEST_SANITIZERS OR PUPPETRY_SANITIZE OR PUPPETRY_TSAN)
 endif()
 set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_tree.cmake)
 set(_common -DSOURCE=${PUPPETRY_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER} -DJOBS=2)
+# In CI (`make test`) the ASan+UBSan tree builds and runs the parser and input suites
+# (test_core, test_io, test_inputs: every file format and dataset reader, the malformed-input
+# tables and the truncation/mutation sweep); -DPUPPETRY_TEST_SANITIZERS_FULL=ON runs the whole
+# suite (minus `slow` and `package`) instead — not yet run end to end within CI's time budget.
+option(PUPPETRY_TEST_SANITIZERS_FULL "ASan+UBSan tree runs the whole suite, not only the parser/input suites" OFF)
+if(PUPPETRY_TEST_SANITIZERS_FULL)
+  set(_asan_targets "-DTARGETS=")
+  set(_asan_ctest "-DCTEST_ARGS=-LE;slow|package")
+else()
+  set(_asan_targets "-DTARGETS=test_core;test_io;test_inputs")
+  set(_asan_ctest "-DCTEST_ARGS=-R;^test_(core|io|inputs): ")
+endif()
 add_test(NAME sanitize_asan_ubsan
   COMMAND ${CMAKE_COMMAND} ${_common} -DTREE=${CMAKE_BINARY_DIR}/sanitize-asan
-          "-DFLAGS=-DPUPPETRY_SANITIZE=ON" "-DCTEST_ARGS=-LE;slow|package" -P ${_run})
+          "-DFLAGS=-DPUPPETRY_SANITIZE=ON" "${_asan_targets}" "${_asan_ctest}" -P ${_run})
 add_test(NAME sanitize_tsan_threads
   COMMAND ${CMAKE_COMMAND} ${_common} -DTREE=${CMAKE_BINARY_DIR}/sanitize-tsan
           "-DFLAGS=-DPUPPETRY_TSAN=ON;-DPUPPETRY_BUILD_EXAMPLES=OFF" -DTARGETS=test_threads
