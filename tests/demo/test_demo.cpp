@@ -110,8 +110,8 @@ TEST_CASE("puppetry-author reproduces the shipped data/demo byte for byte", "[de
     CHECK(a.size() == b.size());
     CHECK(a == b);
   }
-  CHECK(files == 31);  // demo.asf, 27 clips, INDEX.tsv, performer.jsonl, performer.tsv
-  CHECK(total < 3500000u);  // small enough to ship
+  CHECK(files == 33);  // demo.asf, 27 clips, INDEX.tsv, performer.jsonl/.tsv, mimicry.jsonl/.tsv (teach take)
+  CHECK(total < 4000000u);  // small enough to ship (3.9 MB with the teach take)
   // The in-process generator (what the tool writes) agrees too.
   for (const auto& [name, text] : author::demo_material()) {
     INFO(name);
