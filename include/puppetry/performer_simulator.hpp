@@ -53,6 +53,34 @@
 
 namespace puppetry {
 
+namespace detail {
+/// An empty map from a CMU skeleton's joints onto `target`.
+inline JointMap cmu_source_map(const Skeleton& s, const JointSet& target) {
+  JointMap m;
+  m.source.name = "cmu";
+  m.source.joints = s.names;
+  m.source.parents = s.parents;
+  m.target = target;
+  return m;
+}
+
+/// The 16 limb joints Kinect v1 and v2 share (indices 4-19 of both: shoulder, elbow, wrist,
+/// hand left then right; hip, knee, ankle, foot left then right), from the CMU bones.
+inline void append_cmu_limb_entries(const Skeleton& s, std::vector<JointSource>& out) {
+  auto at = [&](const char* n) { return s.at(n); };
+  for (const char* side : {"l", "r"})
+    for (const char* bone : {"humerus", "radius", "wrist", "hand"})
+      out.push_back({at((std::string(side) + bone).c_str())});
+  for (const char* side : {"l", "r"}) {
+    const std::string l(side);
+    out.push_back({at((l + "femur").c_str())});
+    out.push_back({at((l + "tibia").c_str())});
+    out.push_back({at((l + "foot").c_str())});
+    out.push_back({at((l + "foot").c_str()), -1, 0.5, true});
+  }
+}
+}  // namespace detail
+
 /// CMU ASF skeleton (bone names as cmu_bone_names()) onto Kinect v1's 20 joints (the source set
 /// of kinect_v1_map(), so the result maps on to the 15 tracker joints like a real Kinect v1).
 /// HipCenter = root (pelvis); Spine = middle of `lowerback` (Kinect's Spine sits 6-7 cm above
@@ -62,32 +90,10 @@ namespace puppetry {
 /// sets overlap. Throws puppetry::Error naming a missing bone. Needs orientations and the
 /// skeleton in apply() (tip entries).
 inline JointMap cmu_to_kinect_v1_map(const Skeleton& s) {
-  JointMap m;
-  m.source.name = "cmu";
-  m.source.joints = s.names;
-  m.source.parents = s.parents;
-  m.target = kinect_v1_map().source;
   auto at = [&](const char* n) { return s.at(n); };
-  m.entries = {{0},
-               {at("lowerback"), -1, 0.5, true},
-               {at("lowerneck")},
-               {at("head"), -1, 0.5, true},
-               {at("lhumerus")},
-               {at("lradius")},
-               {at("lwrist")},
-               {at("lhand")},
-               {at("rhumerus")},
-               {at("rradius")},
-               {at("rwrist")},
-               {at("rhand")},
-               {at("lfemur")},
-               {at("ltibia")},
-               {at("lfoot")},
-               {at("lfoot"), -1, 0.5, true},
-               {at("rfemur")},
-               {at("rtibia")},
-               {at("rfoot")},
-               {at("rfoot"), -1, 0.5, true}};
+  JointMap m = detail::cmu_source_map(s, kinect_v1_map().source);
+  m.entries = {{0}, {at("lowerback"), -1, 0.5, true}, {at("lowerneck")}, {at("head"), -1, 0.5, true}};
+  detail::append_cmu_limb_entries(s, m.entries);
   m.validate();
   return m;
 }
@@ -96,37 +102,15 @@ inline JointMap cmu_to_kinect_v1_map(const Skeleton& s) {
 /// with SpineBase = root, SpineMid = start of `thorax`, SpineShoulder = start of `lowerneck`,
 /// Neck = start of `upperneck`, HandTip = end of `fingers`, Thumb = end of `thumb`.
 inline JointMap cmu_to_kinect_v2_map(const Skeleton& s) {
-  JointMap m;
-  m.source.name = "cmu";
-  m.source.joints = s.names;
-  m.source.parents = s.parents;
-  m.target = kinect_v2_map().source;
   auto at = [&](const char* n) { return s.at(n); };
-  m.entries = {{0},
-               {at("thorax")},
-               {at("upperneck")},
-               {at("head"), -1, 0.5, true},
-               {at("lhumerus")},
-               {at("lradius")},
-               {at("lwrist")},
-               {at("lhand")},
-               {at("rhumerus")},
-               {at("rradius")},
-               {at("rwrist")},
-               {at("rhand")},
-               {at("lfemur")},
-               {at("ltibia")},
-               {at("lfoot")},
-               {at("lfoot"), -1, 0.5, true},
-               {at("rfemur")},
-               {at("rtibia")},
-               {at("rfoot")},
-               {at("rfoot"), -1, 0.5, true},
-               {at("lowerneck")},
-               {at("lfingers"), -1, 1.0, true},
-               {at("lthumb"), -1, 1.0, true},
-               {at("rfingers"), -1, 1.0, true},
-               {at("rthumb"), -1, 1.0, true}};
+  JointMap m = detail::cmu_source_map(s, kinect_v2_map().source);
+  m.entries = {{0}, {at("thorax")}, {at("upperneck")}, {at("head"), -1, 0.5, true}};
+  detail::append_cmu_limb_entries(s, m.entries);
+  m.entries.insert(m.entries.end(), {{at("lowerneck")},
+                                     {at("lfingers"), -1, 1.0, true},
+                                     {at("lthumb"), -1, 1.0, true},
+                                     {at("rfingers"), -1, 1.0, true},
+                                     {at("rthumb"), -1, 1.0, true}});
   m.validate();
   return m;
 }
