@@ -4,6 +4,7 @@
 #pragma once
 
 #include <adapters/asf/clip_index.hpp>
+#include <adapters/performer/mimicry_examples.hpp>
 
 #include <puppetry/exhaustive_search.hpp>
 #include <puppetry/features.hpp>
@@ -69,30 +70,79 @@ struct Options {
   double paper_slack = 1.0;
   bool progress = true;
   int max_folds = 0;                 ///< 0 = all (tests bound the run)
+  /// Default mode with performer-space examples in training (--mimicry): per-part and DM
+  /// thresholds recomputed on the tracker windows of each fold (calibrate_performer_thresholds).
+  bool performer_thresholds = true;
+  double performer_percentile = 0.99;
 };
 
 /// A loaded database: clips of every index given, each tagged train and/or test.
 struct LoadedData {
   MotionDatabase<HeadingFeatures> db;
   std::vector<std::uint8_t> clip_train, clip_test;
+  std::vector<std::uint8_t> performer_clip;  ///< per clip: a performer-space example (--mimicry); may be shorter than clips
   LoadedData() : db(paper_motions(), HeadingFeatures(RecogniserConfig{}.parts)) {}
+  bool has_performer_clips() const {
+    for (auto p : performer_clip)
+      if (p) return true;
+    return false;
+  }
 };
 
 /// Reads index files and their clips (each subject's ASF once). Errors name the index and line,
 /// or the clip and frame.
 inline void add_index(LoadedData& data, const std::string& index_path, bool train, bool test, bool progress = true) {
-  auto rows = asf::read_clip_index(index_path);
-  asf::ClipLoader loader;
-  for (const auto& r : rows) {
-    if (progress) std::fprintf(stderr, "\rloading %-40s", r.file.c_str());
-    Clip c = loader.load(r);
-    std::vector<LabelSegment> segs;
-    for (const auto& s : r.segments) segs.push_back({s.cls, s.first, s.last});
-    data.db.add_clip(c, r.subject, r.cls, segs);
+  asf::add_indexed_clips(data.db, index_path, progress, [&](const asf::IndexRow&, Clip&) {
     data.clip_train.push_back(train ? 1 : 0);
     data.clip_test.push_back(test ? 1 : 0);
+  });
+}
+
+/// What add_mimicry added (for the report).
+struct MimicryAdded {
+  std::string path;
+  bool train = true;
+  int persons = 0, clips = 0, other_clips = 0;
+  long frames = 0, other_frames = 0;
+  std::map<std::string, long> frames_per_class;  ///< database motions (standing frames count as idle)
+  std::vector<std::string> calibration_errors;  ///< persons whose standing calibration failed (left uncalibrated)
+};
+
+/// Adds the rows of a MIMICRY.tsv index (utkinect / msr-action3d recordings, the format of
+/// ../shared/data/kinect/MIMICRY.tsv) as performer-space examples (performer::add_mimicry_index:
+/// each person calibrated on their standing frames, database-motion rows and UTKinect standing
+/// frames (idle) as examples, other:... rows as clips outside the database). `train`: the
+/// examples are training-only (never scored, in every fold: they are other people than the
+/// database's subjects, so no protocol holds them out); else test-only (scored, never trained:
+/// other:... rows are the negatives). Errors name the index and line (unknown class, missing file).
+inline MimicryAdded add_mimicry(LoadedData& data, const std::string& tsv, bool train) {
+  MimicryAdded a;
+  a.path = tsv;
+  a.train = train;
+  datasets::check_mimicry_classes(datasets::read_mimicry(tsv), data.db.motions, tsv);
+  performer::ExampleOptions eo;
+  eo.others = true;
+  const std::size_t before = data.db.clips.size();
+  const performer::MimicryTraining t = performer::add_mimicry_index(data.db, tsv, "", eo);
+  a.persons = static_cast<int>(t.calibrations.size());
+  for (const auto& [person, c] : t.calibrations)
+    if (!c.error.empty()) a.calibration_errors.push_back(person + ": " + c.error);
+  data.performer_clip.resize(data.db.clips.size(), 0);
+  for (std::size_t c = before; c < data.db.clips.size(); ++c) {
+    const DatabaseClip& clip = data.db.clips[c];
+    data.clip_train.push_back(train ? 1 : 0);
+    data.clip_test.push_back(train ? 0 : 1);
+    data.performer_clip[c] = train ? 1 : 0;
+    if (clip.motion >= 0) {
+      ++a.clips;
+      a.frames += static_cast<long>(clip.frames.size());
+      a.frames_per_class[data.db.motions[static_cast<std::size_t>(clip.motion)]] += static_cast<long>(clip.frames.size());
+    } else {
+      ++a.other_clips;
+      a.other_frames += static_cast<long>(clip.frames.size());
+    }
   }
-  if (progress) std::fprintf(stderr, "\r%-60s\r", "");
+  return a;
 }
 
 /// Results of one evaluation. Confusion rows = true motion, columns = recognised motion, last
@@ -105,6 +155,7 @@ struct Scores {
   long negatives = 0, negatives_dm = 0, negatives_hc = 0;  ///< windows in `other` segments
   long other_rows = 0, other_rows_dm = 0, other_rows_hc = 0;  ///< every window of other:... rows
   int folds = 0;
+  long training_windows = 0;  ///< summed over the folds
   std::vector<std::string> untrained_classes;  ///< classes that lacked training data in some fold
   double seconds = 0.0;
 
@@ -326,8 +377,12 @@ inline Scores evaluate(LoadedData& data, const Options& opt) {
     std::vector<int> predicted(f.test.size(), -1);
     std::vector<Mode> mode(f.test.size(), Mode::DM);
     if (f.train.empty()) continue;
+    s.training_windows += static_cast<long>(f.train.size());
     if (opt.method == Method::Default) {
-      auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, f.train, opt.config));
+      auto trained = std::make_shared<RecogniserModel>(train_recogniser(db, f.train, opt.config));
+      if (opt.performer_thresholds && data.has_performer_clips())
+        calibrate_performer_thresholds(*trained, db, data.performer_clip, opt.performer_percentile);
+      std::shared_ptr<const RecogniserModel> model = trained;
       auto run_all = [&](auto& rec) {
         Intention it;
         for (std::size_t t = 0; t < f.test.size(); ++t) {
@@ -458,9 +513,12 @@ inline HybridScores evaluate_hybrid(LoadedData& data, const RecogniserConfig& cf
     db.window_frames = 0;
   }
   if (db.window_frames != W) db.build_windows(W);
-  std::vector<int> hosts;
+  std::vector<int> hosts;  // database clips only (not --mimicry examples)
+  auto performer = [&](int clip) {
+    return clip < static_cast<int>(data.performer_clip.size()) && data.performer_clip[static_cast<std::size_t>(clip)];
+  };
   for (int w = 0; w < static_cast<int>(db.windows.size()); ++w)
-    if (db.windows[static_cast<std::size_t>(w)].label >= 0) hosts.push_back(w);
+    if (db.windows[static_cast<std::size_t>(w)].label >= 0 && !performer(db.windows[static_cast<std::size_t>(w)].clip)) hosts.push_back(w);
   HybridScores s;
   if (hosts.empty()) return s;
   unsigned rng = seed * 2654435761u + 12345u;
@@ -493,8 +551,9 @@ inline HybridScores evaluate_hybrid(LoadedData& data, const RecogniserConfig& cf
       if (x.label >= 0 && x.clip != c && x.clip != donor_clip) train.push_back(w);
     }
     if (train.empty()) continue;
-    auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, train, cfg));
-    Recogniser<> rec(model);
+    auto trained = std::make_shared<RecogniserModel>(train_recogniser(db, train, cfg));
+    if (data.has_performer_clips()) calibrate_performer_thresholds(*trained, db, data.performer_clip);
+    Recogniser<> rec{std::shared_ptr<const RecogniserModel>(trained)};
     const double step = double(hw.size()) / per_clip;
     for (int i = 0; i < per_clip && i < static_cast<int>(donors.size()); ++i) {
       const WindowInfo& h = db.windows[static_cast<std::size_t>(hw[static_cast<std::size_t>(i * step)])];
@@ -560,14 +619,19 @@ inline StreamScores evaluate_stream(LoadedData& data, const RecogniserConfig& cf
   double push_seconds = 0;
   long pushes = 0;
   for (int subj = 0; subj < static_cast<int>(db.subjects.size()); ++subj) {
+    bool any_test = false;
+    for (std::size_t c = 0; c < db.clips.size(); ++c)
+      any_test = any_test || (data.clip_test[c] && db.clips[c].subject == db.subjects[static_cast<std::size_t>(subj)]);
+    if (!any_test) continue;  // e.g. the persons of --mimicry examples (training only)
     std::vector<int> train;
     for (int w = 0; w < static_cast<int>(db.windows.size()); ++w) {
       const WindowInfo& x = db.windows[static_cast<std::size_t>(w)];
       if (x.label >= 0 && x.subject != subj && data.clip_train[static_cast<std::size_t>(x.clip)]) train.push_back(w);
     }
     if (train.empty()) continue;
-    auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, train, cfg));
-    Recogniser<> rec(model);
+    auto trained = std::make_shared<RecogniserModel>(train_recogniser(db, train, cfg));
+    if (data.has_performer_clips()) calibrate_performer_thresholds(*trained, db, data.performer_clip);
+    Recogniser<> rec{std::shared_ptr<const RecogniserModel>(trained)};
     for (std::size_t c = 0; c < db.clips.size(); ++c) {
       const DatabaseClip& clip = db.clips[c];
       if (clip.subject != db.subjects[static_cast<std::size_t>(subj)] || !data.clip_test[c]) continue;

@@ -10,12 +10,15 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <iostream>
 #include <string>
 #include <vector>
 
 using namespace puppetry;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -23,6 +26,10 @@ const char* kUsage =
     "usage: puppetry-eval [--train INDEX.tsv]... [--test INDEX.tsv]... [options]\n"
     "  --train FILE         clip index to train on (repeatable; default ../shared/data/cmu/INDEX.tsv)\n"
     "  --test FILE          clip index to test on (repeatable); with --train: train on one set, test on the other\n"
+    "  --mimicry FILE       MIMICRY.tsv-format index of tracker recordings (repeatable): performer-space training\n"
+    "                       examples (database motions; UTKinect standing = idle), training-only in every fold\n"
+    "  --test-mimicry FILE  a MIMICRY.tsv-format index scored instead (train-test; other:... rows = negatives)\n"
+    "  --no-performer-thresholds  with --mimicry: keep the thresholds trained on all windows\n"
     "  --protocol P         segment-loo (the paper's) | window-loo | clip-loo | subject-loo  [segment-loo]\n"
     "  --mode M             default | paper (PaperFeatures + max-deviation thresholds + table + Algorithm 1)\n"
     "  --features F         heading | paper  (paper implies --mode paper)\n"
@@ -108,6 +115,7 @@ nlohmann::json to_json(const eval::Scores& s, const eval::Options& opt, int comb
   j["hc_share"] = s.windows ? double(s.hc) / s.windows : 0.0;
   j["combinations"] = combinations;
   j["folds"] = s.folds;
+  j["training_windows_per_fold"] = s.folds ? double(s.training_windows) / s.folds : 0.0;
   nlohmann::json pc;
   for (std::size_t c = 0; c < s.motions.size(); ++c)
     pc[s.motions[c]] = s.class_windows(static_cast<int>(c)) ? nlohmann::json(s.class_accuracy(static_cast<int>(c))) : nlohmann::json(nullptr);
@@ -133,6 +141,7 @@ void print_text(const eval::Scores& s, const eval::Options& opt, int combination
     std::printf("paper mode: PaperFeatures, max-deviation thresholds, %d-entry table, %s; constrained gate OFF "
                 "(mocap input is translated locomotion)\n",
                 combinations, opt.paper_mask_search ? "MaskSearch" : "Algorithm 1 (exhaustive)");
+  if (s.folds) std::printf("training windows per fold %.0f (mean)\n", double(s.training_windows) / s.folds);
   std::printf("overall accuracy        %6s %%\n", pct(s.accuracy()).c_str());
   std::printf("mean per-class accuracy %6s %%\n", pct(s.mean_class_accuracy()).c_str());
   std::printf("trained-class accuracy  %6s %%  (windows whose class had training data in their fold)\n", pct(s.trained_accuracy()).c_str());
@@ -166,7 +175,7 @@ void print_text(const eval::Scores& s, const eval::Options& opt, int combination
 
 int main(int argc, char** argv) {
   try {
-    std::vector<std::string> train, test;
+    std::vector<std::string> train, test, mimicry, test_mimicry;
     eval::Options opt;
     bool json = false, window_set = false;
     std::string svg, labels_path, search = "", features = "heading", mode = "default";
@@ -181,6 +190,9 @@ int main(int argc, char** argv) {
       };
       if (o == "--train") train.push_back(val());
       else if (o == "--test") test.push_back(val());
+      else if (o == "--mimicry") mimicry.push_back(val());
+      else if (o == "--test-mimicry") test_mimicry.push_back(val());
+      else if (o == "--no-performer-thresholds") opt.performer_thresholds = false;
       else if (o == "--protocol") opt.protocol = eval::parse_protocol(val());
       else if (o == "--mode") mode = val();
       else if (o == "--features") features = val();
@@ -243,9 +255,41 @@ int main(int argc, char** argv) {
     if (train.empty()) train.push_back(PUPPETRY_EVAL_DEFAULT_DATA "/cmu/INDEX.tsv");
     eval::LoadedData data;
     data.db = MotionDatabase<HeadingFeatures>(eval::paper_motions(), HeadingFeatures(opt.config.parts));
-    for (const auto& t : train) eval::add_index(data, t, true, test.empty(), opt.progress);
+    // --train clips are scored too (leave-one-out) unless a test set is given.
+    for (const auto& t : train) eval::add_index(data, t, true, test.empty() && test_mimicry.empty(), opt.progress);
     for (const auto& t : test) eval::add_index(data, t, false, true, opt.progress);
-    if (!test.empty()) opt.protocol = eval::Protocol::TrainTest;
+    // Performer-space examples: training-only (--mimicry) or test-only (--test-mimicry).
+    std::vector<eval::MimicryAdded> added;
+    for (const auto& m : mimicry)
+      for (const auto& t : test_mimicry)
+        if (fs::exists(m) && fs::exists(t) && fs::equivalent(m, t))
+          usage_error("--mimicry and --test-mimicry name the same index (" + m + "): its examples would be trained and scored");
+    for (const auto& m : mimicry) added.push_back(eval::add_mimicry(data, m, true));
+    for (const auto& m : test_mimicry) added.push_back(eval::add_mimicry(data, m, false));
+    {
+      std::set<std::string> train_persons;
+      for (std::size_t c = 0; c < data.db.clips.size(); ++c)
+        if (c < data.performer_clip.size() && data.performer_clip[c]) train_persons.insert(data.db.clips[c].subject);
+      for (std::size_t c = 0; c < data.db.clips.size(); ++c)
+        if (data.clip_test[c] && train_persons.count(data.db.clips[c].subject))
+          throw Error("person " + data.db.clips[c].subject + " is in a --mimicry index and in a --test-mimicry index: "
+                      "train and test on different persons (puppetry-kinect-eval holds each subject out)");
+    }
+    if (!test.empty() || !test_mimicry.empty()) opt.protocol = eval::Protocol::TrainTest;
+    for (const auto& a : added) {
+      FILE* o = json ? stderr : stdout;
+      std::fprintf(o, "%s %s: %d persons, %d example clips (%ld frames at 30 Hz:", a.train ? "--mimicry" : "--test-mimicry",
+                   a.path.c_str(), a.persons, a.clips, a.frames);
+      for (const auto& [cls, n] : a.frames_per_class) std::fprintf(o, " %s %ld", cls.c_str(), n);
+      std::fprintf(o, "), %d other:... clips (%ld frames) %s\n", a.other_clips, a.other_frames,
+                   a.train ? "outside the database (never trained on)" : "as negatives");
+      for (const auto& e : a.calibration_errors) std::fprintf(o, "  uncalibrated (standing calibration failed): %s\n", e.c_str());
+    }
+    if (!mimicry.empty())
+      std::fprintf(json ? stderr : stdout, "performer-space examples are training-only in every fold; per-part/DM thresholds %s\n",
+                   opt.method == eval::Method::Paper ? "as trained (paper mode)"
+                   : opt.performer_thresholds ? "recomputed on their windows (calibrate_performer_thresholds)"
+                                              : "as trained (--no-performer-thresholds)");
     const int combinations = opt.method == eval::Method::Paper ? CombinationTable(opt.labels.active_masks()).size() : 0;
 
     if (opt.protocol == eval::Protocol::SubjectLoo || opt.protocol == eval::Protocol::ClipLoo) {

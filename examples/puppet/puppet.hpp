@@ -124,24 +124,16 @@ inline std::unique_ptr<Database> load_database(const std::string& index_path, co
   auto d = std::make_unique<Database>();
   d->index_path = index_path;
   if (!fs::exists(index_path)) throw Error(index_path + ": clip index not found");
-  d->rows = asf::read_clip_index(index_path);
-  if (d->rows.empty()) throw Error(index_path + ": no clips");
   d->db = MotionDatabase<HeadingFeatures>(motion_names(), HeadingFeatures(cfg.parts, 30.0), 30.0);
-  asf::ClipLoader loader;
   const std::vector<std::string> motions = motion_names();
   std::vector<std::vector<Clip>> per_motion(motions.size());
   std::vector<std::vector<Piece>> per_motion_pieces(motions.size());
-  for (std::size_t k = 0; k < d->rows.size(); ++k) {
-    const auto& r = d->rows[k];
-    if (progress) std::fprintf(stderr, "\rpuppetry-puppet: loading %-40s", r.file.c_str());
-    Clip c = loader.load(r);
+  d->rows = asf::add_indexed_clips(d->db, index_path, progress, [&](const asf::IndexRow& r, Clip& c) {
+    const std::size_t k = d->clips.size();
     if (k == 0) {
       d->character = c.skeleton;
       d->character_name = fs::path(r.asf_path).filename().string();
     }
-    std::vector<LabelSegment> segs;
-    for (const auto& s : r.segments) segs.push_back({s.cls, s.first, s.last});
-    d->db.add_clip(c, r.subject, r.cls, segs);
     std::vector<asf::Segment> cut = r.segments;
     if (cut.empty()) cut.push_back({r.cls, 1, c.frame_count()});
     for (const auto& s : cut) {
@@ -160,8 +152,8 @@ inline std::unique_ptr<Database> load_database(const std::string& index_path, co
       per_motion_pieces[static_cast<std::size_t>(m)].push_back({static_cast<int>(k), (s.first - 1) / c.fps, (s.last - 1) / c.fps, m, 0});
     }
     d->clips.push_back(std::move(c));
-  }
-  if (progress) std::fprintf(stderr, "\r%-70s\r", "");
+  });
+  if (d->rows.empty()) throw Error(index_path + ": no clips");
   int lib_clip = 0;
   for (std::size_t i = 0; i < motions.size(); ++i) {
     for (auto& p : per_motion_pieces[i]) {

@@ -1,6 +1,7 @@
 // puppetry adapters — the clip index of a motion database folder (the format of
 // ../shared/data/cmu/INDEX.tsv: which clip holds which motion class, paper Sect. 4.1 "motion
-// sequences s_i, one class each"), and loading the indexed clips through the ASF/AMC adapter.
+// sequences s_i, one class each"), loading the indexed clips through the ASF/AMC adapter, and
+// add_indexed_clips(): an index into a MotionDatabase.
 //
 // Format: tab-separated, one header row, columns found by name (others are ignored):
 //   file      AMC path relative to the index file (required)
@@ -18,7 +19,9 @@
 #include "asf.hpp"
 
 #include <puppetry/clip.hpp>
+#include <puppetry/motion_database.hpp>
 
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -169,6 +172,44 @@ class ClipLoader {
 inline Clip load_indexed_clip(const IndexRow& row) {
   ClipLoader loader;
   return loader.load(row);
+}
+
+// ------------------------------------------------------------------------------------------------
+// A clip index into a MotionDatabase (offline; paper Sect. 6.1: the database of labelled clips):
+// the one loop shared by puppetry-eval, puppetry-kinect-eval and puppetry-puppet.
+// ------------------------------------------------------------------------------------------------
+
+/// The label segments of an index row, as MotionDatabase::add_clip takes them.
+inline std::vector<LabelSegment> label_segments(const IndexRow& r) {
+  std::vector<LabelSegment> segs;
+  segs.reserve(r.segments.size());
+  for (const auto& s : r.segments) segs.push_back({s.cls, s.first, s.last});
+  return segs;
+}
+
+/// Reads `index_path` and adds every clip to `db` (add_clip with the row's subject, class and
+/// segments), in index order. After each clip, `on_clip(row, clip)` is called (the clip may be
+/// moved from). `progress` prints the file being loaded on stderr. Returns the rows. Errors
+/// (puppetry::Error) name the index and line, or the clip and frame.
+template <class Features, class OnClip>
+std::vector<IndexRow> add_indexed_clips(MotionDatabase<Features>& db, const std::string& index_path, bool progress,
+                                        OnClip&& on_clip) {
+  std::vector<IndexRow> rows = read_clip_index(index_path);
+  ClipLoader loader;
+  for (const auto& r : rows) {
+    if (progress) std::fprintf(stderr, "\rloading %-40s", r.file.c_str());
+    Clip c = loader.load(r);
+    db.add_clip(c, r.subject, r.cls, label_segments(r));
+    on_clip(r, c);
+  }
+  if (progress) std::fprintf(stderr, "\r%-60s\r", "");
+  return rows;
+}
+
+/// The same without a per-clip callback.
+template <class Features>
+std::vector<IndexRow> add_indexed_clips(MotionDatabase<Features>& db, const std::string& index_path, bool progress = false) {
+  return add_indexed_clips(db, index_path, progress, [](const IndexRow&, Clip&) {});
 }
 
 }  // namespace puppetry::asf

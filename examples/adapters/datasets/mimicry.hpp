@@ -131,5 +131,24 @@ class MimicryIndex {
   std::map<std::string, std::unique_ptr<DatasetFrames>> cache_;
 };
 
+/// Checks that every row's class is one of `motions` or "other:<action>". Throws puppetry::Error
+/// "<path>:<line>: unknown class ..." naming the motions otherwise (a typo would silently drop
+/// the row's examples).
+inline void check_mimicry_classes(const std::vector<MimicryRow>& rows, const std::vector<std::string>& motions,
+                                  const std::string& path) {
+  for (const auto& r : rows) {
+    if (!r.in_database()) {
+      if (r.cls.size() <= 6) detail::fail(path, r.line, "class 'other:' needs an action name (other:<action>)");
+      continue;
+    }
+    bool ok = false;
+    for (const auto& m : motions) ok = ok || m == r.cls;
+    if (ok) continue;
+    std::string names;
+    for (const auto& m : motions) names += (names.empty() ? "" : ", ") + m;
+    detail::fail(path, r.line, "unknown class '" + r.cls + "' (a motion of the database: " + names + "; or other:<action>)");
+  }
+}
+
 }  // namespace datasets
 }  // namespace puppetry

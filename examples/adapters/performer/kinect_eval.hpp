@@ -96,16 +96,7 @@ struct KinectResult {
 /// A loaded CMU database (clips only; windows are built per fold).
 inline MotionDatabase<HeadingFeatures> load_cmu(const std::string& index_path, const RecogniserConfig& cfg, bool progress = false) {
   MotionDatabase<HeadingFeatures> db(nine_motions(), HeadingFeatures(cfg.parts));
-  auto rows = asf::read_clip_index(index_path);
-  asf::ClipLoader loader;
-  for (const auto& r : rows) {
-    if (progress) std::fprintf(stderr, "\rloading %-40s", r.file.c_str());
-    Clip c = loader.load(r);
-    std::vector<LabelSegment> segs;
-    for (const auto& s : r.segments) segs.push_back({s.cls, s.first, s.last});
-    db.add_clip(c, r.subject, r.cls, segs);
-  }
-  if (progress) std::fprintf(stderr, "\r%-60s\r", "");
+  asf::add_indexed_clips(db, index_path, progress);
   return db;
 }
 
