@@ -5,7 +5,9 @@
 // ground truth when the recording has a performer.tsv beside it).
 //
 //   puppetry-puppet SOURCE [--database INDEX.tsv | --clips DIR] [--labels JSON] [--mode default|paper]
-//                   [--mimicry REC.jsonl | --no-mimicry] [--out DIR] [--quiet]
+//                   [--mimicry MIMICRY.tsv | REC.jsonl]... [--no-mimicry] [--examples TEACH.jsonl]...
+//                   [--calibrate [SECONDS]] [--calibrate-pose] [--out DIR] [--quiet]
+//   puppetry-puppet SOURCE --teach CLASS [--teach-seconds S] [--teach-from T] --out TEACH.jsonl
 //   SOURCE: --recording FILE | --kinect-dataset FORMAT FILE |
 //           --performer-asf ASF --performer-amc AMC [--splice PART=AMC] [--scale S] [--noise SIGMA] [--seed N] |
 //           --openni [URI]
@@ -16,9 +18,11 @@
 #include <csignal>
 #endif
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 using namespace puppetry;
 namespace fs = std::filesystem;
@@ -33,13 +37,25 @@ const char* kUsage =
     "          --openni [URI]   (live OpenNI2/NiTE2 sensor or .oni file; Ctrl-C ends the take)\n"
     "  --database  clip index (default: data/demo/INDEX.tsv of the source tree); --clips DIR = DIR/INDEX.tsv\n"
     "  --labels    paper mode: active / constrained joints (default: data/labels/paper.json)\n"
-    "  --mimicry   performer-space training examples: a recording + its .tsv labels (default: mimicry.jsonl\n"
-    "              beside the index, when present; --no-mimicry: none)\n"
+    "  --mimicry   performer-space training examples (repeatable): a MIMICRY.tsv-format index of tracker\n"
+    "              recordings (../shared/data/kinect/MIMICRY.tsv), or a recording REC.jsonl with its REC.tsv labels\n"
+    "              (default: mimicry.jsonl beside the index, when present; --no-mimicry: none)\n"
+    "  --examples  a teach recording (written by --teach) as examples of its class (repeatable)\n"
+    "  --calibrate [SECONDS]  standing calibration on the first SECONDS (default 2) of the stream: sensor tilt\n"
+    "              removed, floor and size measured (the performer must stand still); --calibrate-pose also maps\n"
+    "              the standing pose onto the database's idle pose\n"
+    "  --teach CLASS  record a teach take instead of playing: --teach-seconds S (default 4) of the source from\n"
+    "              --teach-from T seconds (default 0) written as a recording to --out FILE\n"
     "  --out       output folder (default: build/puppet): timeline.json, character.bvh, index.html, summary.json\n";
 
 struct Args {
-  std::string source, recording, format, file, asf, amc, splice, uri, labels, mimicry;
+  std::string source, recording, format, file, asf, amc, splice, uri, labels;
+  std::vector<std::string> mimicry, examples;
   bool no_mimicry = false;
+  std::string teach;
+  double teach_seconds = 4.0, teach_from = 0.0;
+  bool calibrate = false, calibrate_pose = false, out_given = false;
+  double calibrate_seconds = 2.0;
   std::string database = PUPPETRY_SOURCE_DIR "/data/demo/INDEX.tsv", out = "build/puppet", mode = "default";
   double scale = 1.0, noise = 0.0;
   unsigned long long seed = 1;
@@ -77,10 +93,18 @@ Args parse(int argc, char** argv) {
     else if (f == "--database") a.database = value(i);
     else if (f == "--clips") a.database = (fs::path(value(i)) / "INDEX.tsv").string();
     else if (f == "--labels") a.labels = value(i);
-    else if (f == "--mimicry") a.mimicry = value(i);
+    else if (f == "--mimicry") a.mimicry.push_back(value(i));
+    else if (f == "--examples") a.examples.push_back(value(i));
+    else if (f == "--teach") a.teach = value(i);
+    else if (f == "--teach-seconds") a.teach_seconds = number(f, value(i));
+    else if (f == "--teach-from") a.teach_from = number(f, value(i));
+    else if (f == "--calibrate") {
+      a.calibrate = true;
+      if (i + 1 < argc && argv[i + 1][0] != '-') a.calibrate_seconds = number(f, argv[++i]);
+    } else if (f == "--calibrate-pose") { a.calibrate = true; a.calibrate_pose = true; }
     else if (f == "--no-mimicry") a.no_mimicry = true;
     else if (f == "--mode") a.mode = value(i);
-    else if (f == "--out") a.out = value(i);
+    else if (f == "--out") { a.out = value(i); a.out_given = true; }
     else if (f == "--quiet") a.quiet = true;
     else throw Error("unknown argument '" + f + "'");
   }
@@ -92,41 +116,97 @@ Args parse(int argc, char** argv) {
   if (a.mode != "default" && a.mode != "paper") throw Error("--mode is 'default' or 'paper', not '" + a.mode + "'");
   if (a.format != "" && a.format != "utkinect" && a.format != "msr-action3d")
     throw Error("--kinect-dataset: format is 'utkinect' or 'msr-action3d', not '" + a.format + "'");
+  if (!(a.calibrate_seconds >= 1.0 && a.calibrate_seconds <= 30.0)) throw Error("--calibrate: SECONDS must be in [1, 30]");
+  if (!a.teach.empty()) {
+    const auto m = puppet::motion_names();
+    if (std::find(m.begin(), m.end(), a.teach) == m.end()) {
+      std::string names;
+      for (const auto& n : m) names += (names.empty() ? "" : ", ") + n;
+      throw Error("--teach: '" + a.teach + "' is not a motion of the database (" + names + ")");
+    }
+    if (!(a.teach_seconds >= 1.0 && a.teach_seconds <= 120.0)) throw Error("--teach-seconds must be in [1, 120]");
+    if (!(a.teach_from >= 0.0)) throw Error("--teach-from must be >= 0");
+    if (!a.out_given) throw Error("--teach: give the recording to write with --out FILE (e.g. --out jog.jsonl)");
+  }
   return a;
 }
 
-/// Streams the performance through the puppet and writes the outputs.
-template <class R>
-int play(const Args& a, const puppet::Database& db, R recogniser, puppet::Performance* perf) {
-  puppet::Puppet<R> p(db, std::move(recogniser), a.quiet);
-  std::string truth;
-  if (perf) {
-    truth = perf->truth_path;
-    for (std::size_t k = 0; k < perf->frames.size(); ++k) {
-      p.step(perf->frames[k], perf->reset[k] != 0);
-      if (!a.quiet && k % 30 == 0) std::fprintf(stderr, "\r%5.1f / %.1f s  ", perf->frames[k].time, perf->frames.back().time);
-    }
-    if (!a.quiet) std::fprintf(stderr, "\r%-30s\r", "");
-  } else {
-#ifdef PUPPETRY_HAVE_NITE2
-    static volatile std::sig_atomic_t stop = 0;
-    std::signal(SIGINT, [](int) { stop = 1; });
-    puppetry::openni::Session session(a.uri);
-    puppetry::openni::NiteSource nite(session);
-    FollowedBody<puppetry::openni::NiteSource> one(nite);
-    NormalisedSource<FollowedBody<puppetry::openni::NiteSource>> in(one);
-    std::printf("puppetry-puppet: stand still facing the sensor for a second (calibration), then perform; Ctrl-C ends\n");
-    TrackerFrame f;
-    while (!stop && in.next(f)) p.step(f, in.window_reset());
-#else
-    throw Error("--openni: built without OpenNI2/NiTE2 (configure with -DNITE2_ROOT=..., see docs/readme/15-puppet.md)");
-#endif
+/// A whole offline performance as a stream (the frame loop reads live sensors the same way).
+struct PerformanceStream {
+  const puppet::Performance* p = nullptr;
+  std::size_t k = 0;
+  bool reset = false;
+  bool next(TrackerFrame& f) {
+    if (k >= p->frames.size()) return false;
+    f = p->frames[k];
+    reset = p->reset[k] != 0;
+    ++k;
+    return true;
   }
+  bool window_reset() const { return reset; }
+};
+
+/// --teach: `seconds` of the stream from `from` s written as a teach recording. Returns 0.
+template <class Stream, class Stop>
+int teach(const Args& a, Stream& in, const std::string& name, Stop&& stop) {
+  std::vector<TrackerFrame> frames;
+  TrackerFrame f;
+  while (!stop() && in.next(f)) {
+    frames.push_back(f);
+    if (f.time - frames.front().time >= a.teach_from + a.teach_seconds) break;
+  }
+  const std::vector<TrackerFrame> take = puppet::teach_take(frames, name, a.teach_from, a.teach_seconds);
+  if (fs::path(a.out).has_parent_path()) fs::create_directories(fs::path(a.out).parent_path());
+  performer::write_teach_recording(a.out, a.teach, take);
+  const double got = take.back().time - take.front().time + 1.0 / 30.0;
+  std::printf("puppetry-puppet: taught %s: %zu frames, %.2f s from %.2f s of %s -> %s%s\n", a.teach.c_str(), take.size(), got,
+              take.front().time - frames.front().time, name.c_str(), a.out.c_str(),
+              got < a.teach_seconds - 0.05 ? " (the performance ended before --teach-seconds)" : "");
+  std::printf("puppetry-puppet: use it with --examples %s\n", a.out.c_str());
+  return 0;
+}
+
+/// Streams the performer through the puppet and writes the outputs. With --calibrate the first
+/// seconds are the standing calibration: measured, then applied to every frame, and the
+/// Controller's retargeter is calibrated on them (instead of its first 15 fully tracked frames).
+template <class R, class Stream, class Stop>
+int play(const Args& a, const puppet::Database& db, R recogniser, Stream& in, const std::string& name, const std::string& truth,
+         double end_time, Stop&& stop) {
+  puppet::Puppet<R> p(db, std::move(recogniser), a.quiet);
+  PerformerCalibration cal;
+  TrackerFrame f;
+  if (a.calibrate) {
+    std::vector<TrackerFrame> buf, stance;
+    std::vector<std::uint8_t> resets;
+    while (!stop() && in.next(f)) {
+      buf.push_back(f);
+      resets.push_back(in.window_reset() ? 1 : 0);
+      if (f.time - buf.front().time >= a.calibrate_seconds - 1e-9) break;
+    }
+    for (const auto& g : buf)
+      if (g.time - buf.front().time < a.calibrate_seconds - 1e-9) stance.push_back(g);
+    resets.resize(stance.size());
+    const puppet::StandingResult r = puppet::standing_calibration(db, stance, resets, a.calibrate_seconds, a.calibrate_pose);
+    puppet::print_standing(r, a.calibrate_seconds, a.calibrate_pose);
+    cal = r.calibration;
+    for (auto& g : stance) cal.apply(g);
+    p.controller().calibrate(stance.data(), static_cast<int>(stance.size()));
+    for (std::size_t k = 0; k < buf.size(); ++k) {
+      cal.apply(buf[k]);
+      p.step(buf[k], k < resets.size() && resets[k] != 0);
+    }
+  }
+  long n = 0;
+  while (!stop() && in.next(f)) {
+    cal.apply(f);
+    p.step(f, in.window_reset());
+    if (!a.quiet && end_time > 0 && ++n % 30 == 0) std::fprintf(stderr, "\r%5.1f / %.1f s  ", f.time, end_time);
+  }
+  if (!a.quiet && end_time > 0) std::fprintf(stderr, "\r%-30s\r", "");
   fs::create_directories(a.out);
   const fs::path out = fs::absolute(a.out);
   puppet::write_timeline((out / "timeline.json").string(), p.run());
   puppet::write_character_bvh((out / "character.bvh").string(), db.character, p.run(), 30.0);
-  const std::string name = perf ? perf->name : "OpenNI2/NiTE2 live";
   puppet::write_page((out / "index.html").string(), db, p.run(), name + " -> " + fs::path(db.index_path).parent_path().filename().string() +
                      " database (" + a.mode + " recogniser)", truth);
   const puppet::Summary s = puppet::summarise(p.run(), truth);
@@ -135,6 +215,26 @@ int play(const Args& a, const puppet::Database& db, R recogniser, puppet::Perfor
   if (!p.run().finite) throw Error("the character's pose went non-finite (a bug: please report it with the input)");
   std::printf("puppetry-puppet: %zu frames -> %s\n", p.run().times.size(), (out / "index.html").string().c_str());
   return 0;
+}
+
+/// Runs f(stream, stop) on the live OpenNI2/NiTE2 sensor (Ctrl-C sets stop).
+template <class F>
+int live(const Args& a, F&& f) {
+#ifdef PUPPETRY_HAVE_NITE2
+  static volatile std::sig_atomic_t stop = 0;
+  std::signal(SIGINT, [](int) { stop = 1; });
+  puppetry::openni::Session session(a.uri);
+  puppetry::openni::NiteSource nite(session);
+  FollowedBody<puppetry::openni::NiteSource> one(nite);
+  NormalisedSource<FollowedBody<puppetry::openni::NiteSource>> in(one);
+  std::printf("puppetry-puppet: stand still facing the sensor for %s (calibration), then perform; Ctrl-C ends\n",
+              a.calibrate ? "the first seconds" : "a second");
+  return f(in, [] { return stop != 0; });
+#else
+  (void)a;
+  (void)f;
+  throw Error("--openni: built without OpenNI2/NiTE2 (configure with -DNITE2_ROOT=..., see docs/readme/15-puppet.md)");
+#endif
 }
 
 }  // namespace
@@ -157,28 +257,58 @@ int main(int argc, char** argv) {
       perf = std::make_unique<puppet::Performance>(puppet::simulate(s));
     }
     if (perf && perf->frames.empty()) throw Error(perf->name + ": no usable frames");
-    // 2. Offline: the database, the recogniser, the character's motion library.
-    std::string mimicry = a.mimicry;
+    auto never = [] { return false; };
+    // 2. --teach: write a teach take and stop (no database needed).
+    if (!a.teach.empty()) {
+      if (perf) {
+        PerformanceStream st{perf.get()};
+        return teach(a, st, perf->name, never);
+      }
+      return live(a, [&](auto& in, auto stop) { return teach(a, in, "OpenNI2/NiTE2 live", stop); });
+    }
+    // 3. Offline: the database, the recogniser, the character's motion library.
+    std::vector<std::string> mimicry = a.mimicry;
     if (mimicry.empty() && !a.no_mimicry && fs::exists(fs::path(a.database).parent_path() / "mimicry.jsonl"))
-      mimicry = (fs::path(a.database).parent_path() / "mimicry.jsonl").string();
+      mimicry.push_back((fs::path(a.database).parent_path() / "mimicry.jsonl").string());
     if (a.no_mimicry) mimicry.clear();
-    const RecogniserConfig cfg = puppet::puppet_config(!mimicry.empty());
+    const RecogniserConfig cfg = puppet::puppet_config(!mimicry.empty() || !a.examples.empty());
     const auto db = puppet::load_database(a.database, cfg, !a.quiet);
-    // Performer-space examples (in-place mimicry) enter the training set: --mimicry, or the
-    // mimicry.jsonl beside the index (data/demo ships one); the character still plays the clips.
-    if (!mimicry.empty()) {
-      const int n = puppet::add_mimicry_examples(*db, mimicry, fs::path(mimicry).replace_extension(".tsv").string());
-      if (!a.quiet) std::printf("puppetry-puppet: %d performer-space example clips from %s\n", n, mimicry.c_str());
+    // Performer-space examples (in-place mimicry) enter the training set: --mimicry (a MIMICRY.tsv
+    // index, or a recording with its .tsv; default the mimicry.jsonl beside the index: data/demo
+    // ships one) and --examples (teach takes); the character still plays the clips.
+    for (const auto& m : mimicry) {
+      if (puppet::is_mimicry_index(m)) {
+        const puppet::ExamplesAdded e = puppet::add_mimicry_index_examples(*db, m);
+        if (!a.quiet) {
+          std::printf("puppetry-puppet: --mimicry %s: %d persons, %s; %d other:... rows left out (outside the database)\n",
+                      m.c_str(), e.persons, e.text().c_str(), e.skipped_rows);
+          for (const auto& n : e.notes) std::printf("  %s\n", n.c_str());
+        }
+      } else {
+        const int n = puppet::add_mimicry_examples(*db, m, fs::path(m).replace_extension(".tsv").string());
+        if (!a.quiet) std::printf("puppetry-puppet: %d performer-space example clips from %s\n", n, m.c_str());
+      }
+    }
+    for (const auto& e : a.examples) {
+      const puppet::ExamplesAdded x = puppet::add_teach_examples(*db, e);
+      if (!a.quiet) std::printf("puppetry-puppet: --examples %s: %s\n", e.c_str(), x.text().c_str());
     }
     puppet::build_windows(*db, cfg);
     if (!a.quiet)
       std::printf("puppetry-puppet: %zu clips, %zu windows, %zu library clips from %s; character %s\n", db->clips.size(),
                   db->db.windows.size(), db->library.clips.size(), a.database.c_str(), db->character_name.c_str());
+    auto run = [&](auto recogniser) {
+      if (perf) {
+        PerformanceStream st{perf.get()};
+        return play(a, *db, std::move(recogniser), st, perf->name, perf->truth_path, perf->frames.back().time, never);
+      }
+      return live(a, [&](auto& in, auto stop) { return play(a, *db, std::move(recogniser), in, "OpenNI2/NiTE2 live", "", 0.0, stop); });
+    };
     if (a.mode == "paper") {
       const MotionLabels labels = a.labels.empty() ? MotionLabels::paper() : read_labels_json(a.labels);
-      return play(a, *db, puppet::train_paper(*db, labels, true), perf.get());
+      return run(puppet::train_paper(*db, labels, true));
     }
-    return play(a, *db, puppet::DefaultRecogniser{Recogniser<>(puppet::train_default(*db, cfg)), &db->pieces, {}}, perf.get());
+    return run(puppet::DefaultRecogniser{Recogniser<>(puppet::train_default(*db, cfg)), &db->pieces, {}});
   } catch (const std::exception& e) {
     std::fprintf(stderr, "puppetry-puppet: error: %s\n", e.what());
     if (argc == 1) std::fprintf(stderr, "%s", kUsage);

@@ -12,6 +12,8 @@
 #include <adapters/asf/clip_index.hpp>
 #include <adapters/bvh/bvh.hpp>
 #include <adapters/datasets/datasets.hpp>
+#include <adapters/performer/mimicry_examples.hpp>
+#include <adapters/performer/teach_recording.hpp>
 #include <adapters/recording/recording.hpp>
 
 #include <puppetry/controller.hpp>
@@ -19,7 +21,9 @@
 #include <puppetry/io/labels_json.hpp>
 #include <puppetry/motion_database.hpp>
 #include <puppetry/paper_recogniser.hpp>
+#include <puppetry/performer_examples.hpp>
 #include <puppetry/performer_simulator.hpp>
+#include <puppetry/performer_space.hpp>
 #include <puppetry/recogniser.hpp>
 #include <puppetry/skeleton_source.hpp>
 #include <puppetry/tracker_normaliser.hpp>
@@ -101,7 +105,16 @@ struct Database {
   std::vector<Piece> pieces;
   Skeleton character;       ///< the first row's skeleton
   std::string character_name;
+  std::vector<std::uint8_t> performer_clip;  ///< per clip of db: from a MIMICRY index (thresholds recalibrated on them)
 };
+
+/// The Retargeter options of the puppet's Controller (Puppet::options()): every joint with a
+/// non-zero confidence counts as tracked.
+inline RetargetOptions puppet_retarget_options() {
+  RetargetOptions o;
+  o.min_confidence = 0.001f;
+  return o;
+}
 
 /// The recogniser configuration of the puppet: the library's defaults; with performer-space
 /// examples in the training set the per-part thresholds are calibrated across "subjects" that
@@ -215,17 +228,258 @@ inline int add_mimicry_examples(Database& d, const std::string& recording_path, 
   return added;
 }
 
+/// Whether `path` is a MIMICRY.tsv-format index (its first line starts "file<TAB>format").
+inline bool is_mimicry_index(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  return f && std::getline(f, line) && line.rfind("file\tformat", 0) == 0;
+}
+
+/// Prepared 15-joint frames taken into the recogniser's runtime space: the Controller pushes the
+/// performer in calibrated character space (Retargeter::point), so examples go through a
+/// Retargeter of the character calibrated on `stance` (frames of that person standing). Offline.
+inline PreparedFrames to_recogniser_space(const Database& d, const TrackerFrame* stance, int n, const PreparedFrames& in) {
+  Retargeter rt(d.character, cmu_retarget_rig(d.character), puppet_retarget_options());
+  rt.calibrate(stance, n);
+  PreparedFrames out = in;
+  for (std::size_t k = 0; k < in.size(); ++k) {
+    rt.update(in.frames[k]);
+    TrackerFrame& f = out.frames[k];
+    f.joint_count = kTrackerJointCount;
+    for (int j = 0; j < kTrackerJointCount; ++j) {
+      f.position[j] = rt.point(j);
+      f.confidence[j] = rt.joint_tracked(j) ? 1.0f : 0.0f;
+    }
+  }
+  return out;
+}
+
+/// What an examples option added.
+struct ExamplesAdded {
+  int clips = 0, persons = 0, skipped_rows = 0;
+  long frames = 0;
+  std::map<std::string, long> frames_per_class;
+  std::vector<std::string> notes;
+  std::string text() const {
+    std::string t = std::to_string(clips) + " example clips, " + std::to_string(frames) + " frames (";
+    bool first = true;
+    for (const auto& [c, n] : frames_per_class) {
+      t += (first ? "" : ", ") + c + " " + std::to_string(n);
+      first = false;
+    }
+    return t + ")";
+  }
+};
+
+/// Performer-space examples from a MIMICRY.tsv-format index (the format of
+/// ../shared/data/kinect/MIMICRY.tsv: utkinect / msr-action3d recordings, a class per frame
+/// range): every person is calibrated on their standing frames (performer::calibration_frames:
+/// UTKinect standing between actions, else still frames), every row of a database motion and
+/// every UTKinect standing stretch (as idle) enters the training set in the recogniser's runtime
+/// space, subject = the person. Rows whose class is other:... are motions outside the database:
+/// the puppet trains on database motions only, so they are counted and left out. The clips are
+/// marked in d.performer_clip (train_default recalibrates the per-part / DM thresholds on their
+/// windows across persons). Errors name the index and line (unknown class, missing file). Offline.
+inline ExamplesAdded add_mimicry_index_examples(Database& d, const std::string& tsv) {
+  if (!fs::exists(tsv)) throw Error(tsv + ": mimicry index not found");
+  datasets::check_mimicry_classes(datasets::read_mimicry(tsv), d.db.motions, tsv);
+  const performer::MimicrySet set = performer::load_mimicry(tsv, performer::MimicryOptions{d.db.rate});
+  ExamplesAdded a;
+  std::map<std::string, std::vector<TrackerFrame>> stance;
+  for (const auto& r : set.recordings) {
+    if (!stance.count(r.person)) {
+      stance[r.person] = performer::calibration_frames(set, r.person);
+      ++a.persons;
+    }
+    const auto& st = stance[r.person];
+    PreparedFrames space;
+    try {
+      space = to_recogniser_space(d, st.data(), static_cast<int>(st.size()), r.frames);
+    } catch (const Error& e) {
+      a.notes.push_back(r.file + ": left out (" + e.what() + ")");
+      continue;
+    }
+    std::vector<int> rows_here;
+    for (int i : r.row)
+      if (i >= 0 && std::find(rows_here.begin(), rows_here.end(), i) == rows_here.end()) rows_here.push_back(i);
+    std::vector<int> added;
+    for (int i : rows_here) {
+      const auto& row = set.rows[static_cast<std::size_t>(i)];
+      if (!row.in_database()) {
+        ++a.skipped_rows;
+        continue;
+      }
+      std::vector<std::uint8_t> sel(space.size());
+      for (std::size_t k = 0; k < space.size(); ++k) sel[k] = r.row[k] == i;
+      auto c = add_performer_frames(d.db, r.person + ":" + row.cls + ":" + std::to_string(row.line), r.person,
+                                    d.db.motion_index(row.cls), space, &sel);
+      added.insert(added.end(), c.begin(), c.end());
+    }
+    auto c = add_performer_frames(d.db, r.person + ":standing", r.person, d.db.motion_index("idle"), space, &r.standing);
+    added.insert(added.end(), c.begin(), c.end());
+    d.performer_clip.resize(d.db.clips.size(), 0);
+    for (int k : added) {
+      d.performer_clip[static_cast<std::size_t>(k)] = 1;
+      const DatabaseClip& clip = d.db.clips[static_cast<std::size_t>(k)];
+      ++a.clips;
+      a.frames += static_cast<long>(clip.frames.size());
+      a.frames_per_class[d.db.motions[static_cast<std::size_t>(clip.motion)]] += static_cast<long>(clip.frames.size());
+    }
+  }
+  if (a.clips == 0) throw Error(tsv + ": no example of a database motion (rows of the nine motions, UTKinect standing)");
+  return a;
+}
+
+/// A performance as PreparedFrames (for the performer_examples.hpp helpers).
+inline PreparedFrames prepared(const Performance& p) {
+  PreparedFrames out;
+  out.frames = p.frames;
+  out.reset = p.reset;
+  for (const auto& f : p.frames) out.source_time.push_back(f.time);
+  return out;
+}
+
+/// Performer-space examples from a teach recording (`puppetry-puppet --teach CLASS`, or
+/// performer::write_teach_recording): the recording's source names the motion
+/// ("puppetry-teach:<class>"), which must be one of the database; every frame becomes an
+/// example of it in the recogniser's runtime space, the take calibrated on its own mean pose
+/// (the mean over its fully tracked frames: for an in-place motion close to the person
+/// standing), subject "teach". Offline.
+inline ExamplesAdded add_teach_examples(Database& d, const std::string& path) {
+  if (!fs::exists(path)) throw Error(path + ": teach recording not found");
+  const recording::Recording r = recording::read_recording(path);
+  const std::string motion = performer::teach_motion(r.header);
+  if (motion.empty())
+    throw Error(path + ": not a teach recording (its source is \"" + r.header.source + "\", not \"" +
+                performer::kTeachSourcePrefix + "<class>\"; write one with puppetry-puppet --teach CLASS)");
+  const int m = d.db.motion_index(motion);
+  if (m < 0) throw Error(path + ": teach recording of '" + motion + "', which is not a motion of the database");
+  Performance p;
+  FrameSequence seq = r.sequence();
+  drain(seq, p);
+  std::vector<TrackerFrame> stance;
+  for (const auto& f : p.frames)
+    if (f.all_tracked()) stance.push_back(f);
+  if (stance.size() < 15) throw Error(path + ": fewer than 15 fully tracked frames");
+  const PreparedFrames space = to_recogniser_space(d, stance.data(), static_cast<int>(stance.size()), prepared(p));
+  ExamplesAdded a;
+  a.persons = 1;
+  for (int k : add_performer_frames(d.db, "teach:" + fs::path(path).filename().string(), "teach", m, space)) {
+    ++a.clips;
+    a.frames += static_cast<long>(d.db.clips[static_cast<std::size_t>(k)].frames.size());
+    a.frames_per_class[motion] += static_cast<long>(d.db.clips[static_cast<std::size_t>(k)].frames.size());
+  }
+  if (a.clips == 0) throw Error(path + ": no stretch of at least 2 frames");
+  return a;
+}
+
+/// The frames of a teach take: `seconds` of `frames` (a performance named `name`) from `from`
+/// seconds after the first frame. Throws when the stretch holds less than a second (the
+/// recogniser's window alone is 0.5 s).
+inline std::vector<TrackerFrame> teach_take(const std::vector<TrackerFrame>& frames, const std::string& name, double from,
+                                            double seconds) {
+  if (frames.empty()) throw Error(name + ": no frames to teach from");
+  const double t0 = frames.front().time + from;
+  std::vector<TrackerFrame> out;
+  for (const auto& f : frames)
+    if (f.time >= t0 - 1e-9 && f.time < t0 + seconds - 1e-9) out.push_back(f);
+  const double got = out.empty() ? 0.0 : out.back().time - out.front().time + 1.0 / 30.0;
+  if (got < 1.0) {
+    char b[256];
+    std::snprintf(b, sizeof b, ": only %.2f s of frames from %.2f s (the performance is %.2f s long); a teach take needs at least 1 s",
+                  got, from, frames.back().time - frames.front().time);
+    throw Error(name + b);
+  }
+  return out;
+}
+
+/// What the standing calibration (--calibrate) measured.
+struct StandingResult {
+  PerformerCalibration calibration;  ///< what is applied (the pose map only with `pose_map`)
+  PerformerCalibration measured;     ///< tilt and the standing pose against the database's idle pose
+  int frames = 0, still = 0, scored = 0;
+  double floor_y = 0;                ///< floor height in the source's frame under the feet (m)
+  double performer_height = 0;       ///< head above the feet, levelled (m)
+};
+
+/// The standing calibration of the performer (performer_space.hpp calibrate()) over `frames`
+/// (the first seconds of the stream, the performer standing still facing the sensor): sensor
+/// tilt, floor, body size and the standing pose against the database's idle pose. The frames must
+/// be still (performer_examples.hpp still_frames: every joint within 10 cm of its mean over 0.5 s)
+/// on at least `min_still` of the frames that have a full 0.5 s around them, and at least 1 s
+/// long; otherwise puppetry::Error says what was wrong. `pose_map`: also apply the standing-pose
+/// map (off by default: measured to hurt once tracker examples are in training,
+/// docs/readme/80-performer-space.md). Offline.
+inline StandingResult standing_calibration(const Database& d, const std::vector<TrackerFrame>& frames, std::vector<std::uint8_t> reset,
+                                           double seconds, bool pose_map, double min_still = 0.8) {
+  StandingResult r;
+  r.frames = static_cast<int>(frames.size());
+  const char* hint = " (stand still facing the sensor for the first seconds of the take)";
+  if (r.frames < 30)
+    throw Error("--calibrate: only " + std::to_string(r.frames) + " frames in the first " + std::to_string(seconds).substr(0, 4) +
+                " s (need at least 1 s at 30 Hz)" + hint);
+  PreparedFrames p;
+  p.frames = frames;
+  p.reset = std::move(reset);
+  p.reset.resize(frames.size(), 0);
+  p.source_time.resize(frames.size(), 0.0);
+  const int W = 15;
+  const auto still = still_frames(p, W);
+  for (int k = W / 2; k + W / 2 < r.frames; ++k) {
+    ++r.scored;
+    r.still += still[static_cast<std::size_t>(k)] ? 1 : 0;
+  }
+  if (r.scored == 0 || r.still < min_still * r.scored)
+    throw Error("--calibrate: the performer is not standing still in the first " + std::to_string(seconds).substr(0, 4) + " s (" +
+                std::to_string(r.still) + " of " + std::to_string(r.scored) +
+                " frames still, every joint within 10 cm over 0.5 s; need " + std::to_string(static_cast<int>(100 * min_still)) +
+                " %)" + hint);
+  const BodyProportions idle = database_idle_proportions(d.db);
+  CalibrationOptions o;
+  o.proportions = true;
+  r.measured = calibrate(frames.data(), r.frames, &idle, o);
+  r.calibration = r.measured;
+  if (!pose_map) r.calibration.has_proportions = false;
+  Eigen::Vector3d feet = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const auto& f : frames)
+    if (f.tracked(kLeftFoot) && f.tracked(kRightFoot)) {
+      feet += 0.5 * (f.position[kLeftFoot] + f.position[kRightFoot]);
+      ++n;
+    }
+  r.floor_y = n ? feet.y() / n - o.foot_height : 0.0;
+  r.performer_height = r.measured.performer.height;
+  if (!(r.performer_height > 0.8 && r.performer_height < 2.5))
+    throw Error("--calibrate: the performer's head is " + std::to_string(r.performer_height).substr(0, 4) +
+                " m above the feet (not standing upright?)" + hint);
+  return r;
+}
+
+inline void print_standing(const StandingResult& r, double seconds, bool pose_map) {
+  std::printf("puppetry-puppet: standing calibration over the first %.1f s (%d frames, %d of %d still):\n", seconds, r.frames,
+              r.still, r.scored);
+  std::printf("  sensor tilt %.1f deg; floor at y = %.3f m in the source's frame (feet points at %.3f m, ankles 0.08 m above the floor)\n",
+              r.measured.tilt_degrees(), r.floor_y, r.floor_y + 0.08);
+  std::printf("  performer %.2f m head above feet, %.2f x the database's idle pose (%.2f m); standing-pose map %s\n",
+              r.performer_height, r.measured.size_ratio(), r.measured.database.height, pose_map ? "applied" : "measured, not applied (--calibrate-pose applies it)");
+}
+
 /// Computes the recogniser's windows (after the clips and any examples are in). Offline.
 inline void build_windows(Database& d, const RecogniserConfig& cfg) {
   d.db.build_windows(FeatureWindow::frames_for(cfg.window_ms, d.db.rate));
 }
 
-/// The default recogniser trained on every labelled window of the database. Offline.
+/// The default recogniser trained on every labelled window of the database; with MIMICRY-index
+/// examples in it (d.performer_clip), the per-part and DM thresholds recomputed on their windows
+/// across persons (calibrate_performer_thresholds, as puppetry-kinect-eval). Offline.
 inline std::shared_ptr<const RecogniserModel> train_default(const Database& d, const RecogniserConfig& cfg) {
   std::vector<int> train;
   for (int w = 0; w < static_cast<int>(d.db.windows.size()); ++w)
     if (d.db.windows[static_cast<std::size_t>(w)].label >= 0) train.push_back(w);
-  return std::make_shared<const RecogniserModel>(train_recogniser(d.db, train, cfg));
+  auto m = std::make_shared<RecogniserModel>(train_recogniser(d.db, train, cfg));
+  if (std::find(d.performer_clip.begin(), d.performer_clip.end(), 1) != d.performer_clip.end())
+    calibrate_performer_thresholds(*m, d.db, d.performer_clip);
+  return m;
 }
 
 /// Maps the recogniser's (database clip, time) onto the library piece holding it.
@@ -414,7 +668,7 @@ class Puppet {
   /// upper body confidences of 0.01-0.1 throughout (a16_s03_e01).
   static ControllerOptions options() {
     ControllerOptions o;
-    o.retarget.min_confidence = 0.001f;
+    o.retarget = puppet_retarget_options();
     return o;
   }
 
