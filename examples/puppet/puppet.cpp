@@ -127,6 +127,7 @@ Args parse(int argc, char** argv) {
     if (!(a.teach_seconds >= 1.0 && a.teach_seconds <= 120.0)) throw Error("--teach-seconds must be in [1, 120]");
     if (!(a.teach_from >= 0.0)) throw Error("--teach-from must be >= 0");
     if (!a.out_given) throw Error("--teach: give the recording to write with --out FILE (e.g. --out jog.jsonl)");
+    if (a.calibrate) throw Error("--teach records the source as it is; --calibrate applies when playing (the teach take calibrates itself)");
   }
   return a;
 }

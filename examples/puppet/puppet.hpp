@@ -415,9 +415,10 @@ inline StandingResult standing_calibration(const Database& d, const std::vector<
   StandingResult r;
   r.frames = static_cast<int>(frames.size());
   const char* hint = " (stand still facing the sensor for the first seconds of the take)";
+  char secs[32];
+  std::snprintf(secs, sizeof secs, "%.1f s", seconds);
   if (r.frames < 30)
-    throw Error("--calibrate: only " + std::to_string(r.frames) + " frames in the first " + std::to_string(seconds).substr(0, 4) +
-                " s (need at least 1 s at 30 Hz)" + hint);
+    throw Error("--calibrate: only " + std::to_string(r.frames) + " frames in the first " + secs + " (need at least 1 s at 30 Hz)" + hint);
   PreparedFrames p;
   p.frames = frames;
   p.reset = std::move(reset);
@@ -430,7 +431,7 @@ inline StandingResult standing_calibration(const Database& d, const std::vector<
     r.still += still[static_cast<std::size_t>(k)] ? 1 : 0;
   }
   if (r.scored == 0 || r.still < min_still * r.scored)
-    throw Error("--calibrate: the performer is not standing still in the first " + std::to_string(seconds).substr(0, 4) + " s (" +
+    throw Error(std::string("--calibrate: the performer is not standing still in the first ") + secs + " (" +
                 std::to_string(r.still) + " of " + std::to_string(r.scored) +
                 " frames still, every joint within 10 cm over 0.5 s; need " + std::to_string(static_cast<int>(100 * min_still)) +
                 " %)" + hint);
@@ -449,9 +450,11 @@ inline StandingResult standing_calibration(const Database& d, const std::vector<
     }
   r.floor_y = n ? feet.y() / n - o.foot_height : 0.0;
   r.performer_height = r.measured.performer.height;
-  if (!(r.performer_height > 0.8 && r.performer_height < 2.5))
-    throw Error("--calibrate: the performer's head is " + std::to_string(r.performer_height).substr(0, 4) +
-                " m above the feet (not standing upright?)" + hint);
+  if (!(r.performer_height > 0.8 && r.performer_height < 2.5)) {
+    char h[32];
+    std::snprintf(h, sizeof h, "%.2f m", r.performer_height);
+    throw Error(std::string("--calibrate: the performer's head is ") + h + " above the feet (not standing upright?)" + hint);
+  }
   return r;
 }
 

@@ -5,9 +5,12 @@
 #include "test_data.hpp"
 
 #include <adapters/bvh/bvh.hpp>
+#include <adapters/performer/teach_recording.hpp>
+#include <adapters/recording/recording.hpp>
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -235,4 +238,163 @@ TEST_CASE("clear errors with exit status 1", "[puppet][errors]") {
   for (const std::string& line : {std::string("--help")}) CHECK(puppet(line, log) == 0);
   CHECK(slurp(log).find("usage: puppetry-puppet") != std::string::npos);
   // Never a crash: every failure above printed one "error:" line.
+}
+
+namespace {
+fs::path demo_file(const std::string& name) { return fs::path(PUPPETRY_SOURCE_DIR) / "data" / "demo" / name; }
+std::string demo_db() { return "--database " + q(demo_file("INDEX.tsv")); }
+}  // namespace
+
+TEST_CASE("--teach writes a teach recording that reads back with its class and duration, and --examples uses it",
+          "[puppet][teach]") {
+  const fs::path dir = fresh_dir("teach");
+  const fs::path log = dir / "log.txt";
+  // The demo's teach take (data/demo/mimicry.jsonl) is another take than performer.jsonl: teach
+  // from it, play performer.jsonl.
+  struct Take {
+    std::string cls;
+    double from, seconds;
+  };
+  const std::vector<Take> takes = {{"idle", 0.5, 4}, {"walk_forward", 5.5, 7}, {"walk_left", 13.5, 3}, {"walk_right", 17.5, 3},
+                                   {"run_forward", 24.5, 5}, {"jump_low", 41, 3}};
+  std::string examples;
+  for (const auto& t : takes) {
+    const fs::path out = dir / (t.cls + ".jsonl");
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " --teach-from %g --teach-seconds %g", t.from, t.seconds);
+    REQUIRE(puppet("--recording " + q(demo_file("mimicry.jsonl")) + " --teach " + t.cls + buf + " --out " + q(out), log) == 0);
+    CHECK(slurp(log).find("taught " + t.cls) != std::string::npos);
+    const recording::Recording r = recording::read_recording(out.string());
+    CHECK(performer::teach_motion(r.header) == t.cls);
+    CHECK(r.header.joints.size() == 15);
+    REQUIRE(r.frames.size() == static_cast<std::size_t>(std::lround(30 * t.seconds)));
+    CHECK(r.frames.back().time - r.frames.front().time == Approx(t.seconds - 1.0 / 30).margin(1e-6));
+    CHECK(r.frames.front().time == Approx(t.from).margin(1.0 / 30));
+    examples += " --examples " + q(out);
+  }
+  // Played with the teach takes only (no mimicry.jsonl): the in-place performance is recognised.
+  // Without any examples the recogniser trained on the translated clips decides DM on most of it.
+  const fs::path with = dir / "with", without = dir / "without";
+  REQUIRE(puppet("--recording " + q(demo_file("performer.jsonl")) + " " + demo_db() + " --no-mimicry" + examples + " --out " + q(with),
+                 log) == 0);
+  CHECK(slurp(log).find("--examples") != std::string::npos);
+  REQUIRE(puppet("--recording " + q(demo_file("performer.jsonl")) + " " + demo_db() + " --no-mimicry --quiet --out " + q(without), log) == 0);
+  const double a_with = read_json(with / "summary.json")["agreement"].get<double>();
+  const double a_without = read_json(without / "summary.json")["agreement"].get<double>();
+  WARN("agreement with performer.tsv: teach takes " << 100 * a_with << " %, no examples " << 100 * a_without << " %");
+  CHECK(a_with > 0.6);
+  CHECK(a_with > a_without + 0.3);
+  const auto t = read_json(with / "timeline.json");
+  CHECK(share(t, "MC", "run_forward") > 0.05);
+  // Errors: an unknown class, no --out, a stretch past the end, a recording that is no teach take.
+  CHECK(puppet("--recording " + q(demo_file("mimicry.jsonl")) + " --teach jogging --out " + q(dir / "x.jsonl"), log) == 1);
+  CHECK(slurp(log).find("--teach: 'jogging' is not a motion of the database (idle, walk_forward") != std::string::npos);
+  CHECK(puppet("--recording " + q(demo_file("mimicry.jsonl")) + " --teach idle", log) == 1);
+  CHECK(slurp(log).find("--out FILE") != std::string::npos);
+  CHECK(puppet("--recording " + q(demo_file("mimicry.jsonl")) + " --teach idle --teach-from 60 --out " + q(dir / "x.jsonl"), log) == 1);
+  CHECK(slurp(log).find("a teach take needs at least 1 s") != std::string::npos);
+  CHECK(puppet("--recording " + q(demo_file("performer.jsonl")) + " " + demo_db() + " --examples " + q(demo_file("performer.jsonl")) +
+                   " --out " + q(dir / "o"),
+               log) == 1);
+  CHECK(slurp(log).find("not a teach recording") != std::string::npos);
+  // A teach recording of a class the database does not have (written through the library call).
+  performer::write_teach_recording((dir / "cartwheel.jsonl").string(), "cartwheel",
+                                   recording::read_recording((dir / "idle.jsonl").string()).frames);
+  CHECK(puppet("--recording " + q(demo_file("performer.jsonl")) + " " + demo_db() + " --examples " + q(dir / "cartwheel.jsonl") +
+                   " --out " + q(dir / "o"),
+               log) == 1);
+  CHECK(slurp(log).find("teach recording of 'cartwheel', which is not a motion of the database") != std::string::npos);
+}
+
+TEST_CASE("--calibrate: a standing start gives sane tilt, floor and size; a moving start is a clear error", "[puppet][calibrate]") {
+  const fs::path dir = fresh_dir("calibrate");
+  const fs::path log = dir / "log.txt";
+  // performer.jsonl: standing for the first 4 s, world frame with the floor at y = 0, no tilt.
+  REQUIRE(puppet("--recording " + q(demo_file("performer.jsonl")) + " " + demo_db() + " --calibrate --quiet --out " + q(dir / "ok"),
+                 log) == 0);
+  const std::string text = slurp(log);
+  INFO(text);
+  double tilt = -1, floor_y = -1, height = -1, ratio = -1;
+  const auto at = [&](const std::string& key) {
+    const auto p = text.find(key);
+    return p == std::string::npos ? std::string() : text.substr(p + key.size());
+  };
+  REQUIRE(std::sscanf(at("sensor tilt ").c_str(), "%lf", &tilt) == 1);
+  REQUIRE(std::sscanf(at("floor at y = ").c_str(), "%lf", &floor_y) == 1);
+  REQUIRE(std::sscanf(at("  performer ").c_str(), "%lf m head above feet, %lf", &height, &ratio) == 2);
+  CHECK(tilt >= 0);
+  CHECK(tilt < 3.0);                    // the scripted performer stands upright (the estimate's own error)
+  CHECK(std::abs(floor_y) < 0.05);      // floor at y = 0
+  CHECK(height > 1.3);
+  CHECK(height < 1.8);                  // ankles to the head joint of a ~1.76 m body
+  CHECK(ratio > 0.8);
+  CHECK(ratio < 1.2);                   // the demo database's character is the same body
+  const auto summary = read_json(dir / "ok" / "summary.json");
+  CHECK(summary["finite"].get<bool>());
+  CHECK(summary["agreement"].get<double>() > 0.5);
+  // A take that starts jogging: not standing still.
+  REQUIRE(puppet("--recording " + q(demo_file("mimicry.jsonl")) + " --teach run_forward --teach-from 24.5 --teach-seconds 4 --out " +
+                     q(dir / "jog.jsonl"),
+                 log) == 0);
+  CHECK(puppet("--recording " + q(dir / "jog.jsonl") + " " + demo_db() + " --calibrate --quiet --out " + q(dir / "bad"), log) == 1);
+  CHECK(slurp(log).find("--calibrate: the performer is not standing still in the first 2.0 s") != std::string::npos);
+  // Too short a stretch, and a bad SECONDS.
+  CHECK(puppet("--recording " + q(demo_file("performer.jsonl")) + " " + demo_db() + " --calibrate 0.5 --out " + q(dir / "bad"), log) == 1);
+  CHECK(slurp(log).find("--calibrate: SECONDS must be in [1, 30]") != std::string::npos);
+}
+
+TEST_CASE("--mimicry MIMICRY.tsv: bad rows are file:line errors", "[puppet][mimicry][errors]") {
+  const fs::path dir = fresh_dir("mimicry-errors");
+  const fs::path log = dir / "log.txt";
+  const std::string header = "file\tformat\tsubject\tclass\tfirst\tlast\taction\tnote\n";
+  std::ofstream(dir / "missing.tsv") << header << "utkinect_action3d/none.txt\tutkinect\ts01\twalk_forward\t1\t30\twalk\t\n";
+  CHECK(puppet("--recording " + q(demo_file("performer.jsonl")) + " " + demo_db() + " --mimicry " + q(dir / "missing.tsv") + " --out " +
+                   q(dir / "o"),
+               log) == 1);
+  CHECK(slurp(log).find("missing.tsv:2: file 'utkinect_action3d/none.txt' not found") != std::string::npos);
+  std::ofstream(dir / "class.tsv") << header << "a.txt\tutkinect\ts01\twalk_forward\t1\t30\twalk\t\n"
+                                   << "a.txt\tutkinect\ts01\tjog_forward\t40\t90\tjog\t\n";
+  CHECK(puppet("--recording " + q(demo_file("performer.jsonl")) + " " + demo_db() + " --mimicry " + q(dir / "class.tsv") + " --out " +
+                   q(dir / "o"),
+               log) == 1);
+  CHECK(slurp(log).find("class.tsv:3: unknown class 'jog_forward'") != std::string::npos);
+  std::ofstream(dir / "format.tsv") << header << "a.txt\tkinect2\ts01\twalk_forward\t1\t30\twalk\t\n";
+  CHECK(puppet("--recording " + q(demo_file("performer.jsonl")) + " " + demo_db() + " --mimicry " + q(dir / "format.tsv") + " --out " +
+                   q(dir / "o"),
+               log) == 1);
+  CHECK(slurp(log).find("format.tsv:2: unknown format 'kinect2'") != std::string::npos);
+}
+
+TEST_CASE("--mimicry MIMICRY.tsv on a held-out Kinect subject: jogging on the spot becomes run_forward", "[puppet][mimicry][kinect]") {
+  const fs::path k = puppetry_test::kinect_dir(), cmu = puppetry_test::cmu_dir();
+  PUPPETRY_REQUIRE_DATA(k, "Kinect recordings");
+  PUPPETRY_REQUIRE_DATA(cmu, "CMU clips");
+  const fs::path dir = fresh_dir("mimicry-kinect");
+  const fs::path log = dir / "log.txt";
+  // MIMICRY.tsv without subject s01 (absolute paths: the index may live anywhere).
+  {
+    std::ifstream in(k / "MIMICRY.tsv");
+    std::ofstream out(dir / "no_s01.tsv");
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n";
+    while (std::getline(in, line)) {
+      const auto c1 = line.find('\t'), c2 = line.find('\t', c1 + 1), c3 = line.find('\t', c2 + 1);
+      if (line.substr(c2 + 1, c3 - c2 - 1) == "s01") continue;
+      out << (k / line.substr(0, c1)).string() << line.substr(c1) << "\n";
+    }
+  }
+  const std::string jog = "--kinect-dataset msr-action3d " + q(k / "msr_action3d" / "a16_s01_e01_skeleton3D.txt") + " --database " +
+                          q(cmu / "INDEX.tsv");
+  REQUIRE(puppet(jog + " --mimicry " + q(dir / "no_s01.tsv") + " --out " + q(dir / "with"), log) == 0);
+  CHECK(slurp(log).find("persons") != std::string::npos);
+  CHECK(slurp(log).find("other:... rows left out") != std::string::npos);
+  REQUIRE(puppet(jog + " --no-mimicry --quiet --out " + q(dir / "without"), log) == 0);
+  const double with = share(read_json(dir / "with" / "timeline.json"), "MC", "run_forward");
+  const double without = share(read_json(dir / "without" / "timeline.json"), "MC", "run_forward") +
+                         share(read_json(dir / "without" / "timeline.json"), "HC", "run_forward");
+  WARN("a16_s01_e01 (jogging on the spot, s01 held out): MC run_forward " << 100 * with << " % with the other subjects' examples, "
+                                                                           << 100 * without << " % (MC or HC) without");
+  CHECK(with > 0.4);
+  CHECK(without < 0.1);
 }
