@@ -8,7 +8,10 @@
 
 #include "test_data.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -190,3 +193,109 @@ TEST_CASE("eval: bad inputs are clear errors", "[eval][real]") {
   }
   fs::remove_all(d);
 }
+
+TEST_CASE("eval: --mimicry adds performer-space examples to training only; the scored set is unchanged", "[eval][real][mimicry]") {
+  PUPPETRY_REQUIRE_DATA(puppetry_test::cmu_dir(), "CMU clips");
+  PUPPETRY_REQUIRE_DATA(puppetry_test::kinect_dir(), "Kinect recordings");
+  const fs::path a = temp_dir("mimicry");
+  write_index(a, {"16/16_15.amc", "16/16_16.amc", "16/16_35.amc", "16/16_36.amc", "16/16_01.amc", "02/02_01.amc", "02/02_03.amc",
+                  "13/13_39.amc"});
+  eval::Options opt;
+  opt.protocol = eval::Protocol::SubjectLoo;
+  opt.progress = false;
+  eval::LoadedData plain;
+  eval::add_index(plain, (a / "INDEX.tsv").string(), true, true, false);
+  const eval::Scores s0 = eval::evaluate(plain, opt);
+  eval::LoadedData data;
+  eval::add_index(data, (a / "INDEX.tsv").string(), true, true, false);
+  const std::size_t cmu_clips = data.db.clips.size();
+  const eval::MimicryAdded m = eval::add_mimicry(data, (puppetry_test::kinect_dir() / "MIMICRY.tsv").string(), true);
+  CHECK(m.persons == 14);  // 7 UTKinect + 7 MSR Action3D subjects
+  CHECK(m.clips > 50);
+  CHECK(m.frames_per_class.count("run_forward"));
+  CHECK(m.frames_per_class.count("walk_forward"));
+  CHECK(m.frames_per_class.count("idle"));
+  CHECK(m.other_clips > 0);
+  REQUIRE(data.clip_train.size() == data.db.clips.size());
+  REQUIRE(data.clip_test.size() == data.db.clips.size());
+  for (std::size_t c = cmu_clips; c < data.db.clips.size(); ++c) {
+    CHECK(data.clip_test[c] == 0);
+    CHECK(data.performer_clip[c] == 1);
+  }
+  const eval::Scores s1 = eval::evaluate(data, opt);
+  WARN("subject-LOO on 8 CMU clips: training windows per fold " << s0.training_windows / std::max(1, s0.folds) << " -> "
+                                                                << s1.training_windows / std::max(1, s1.folds) << " with --mimicry; accuracy "
+                                                                << 100 * s0.accuracy() << " % -> " << 100 * s1.accuracy() << " %");
+  CHECK(s1.folds == s0.folds);      // the mimicry persons are never held out
+  CHECK(s1.windows == s0.windows);  // nor scored
+  CHECK(s1.training_windows > s0.training_windows + 1000 * s0.folds);
+  CHECK(s1.accuracy() > 0.3);
+  // Test-only (--test-mimicry): scored, never trained on; other:... rows become the negatives.
+  eval::LoadedData test;
+  eval::add_index(test, (a / "INDEX.tsv").string(), true, false, false);
+  eval::add_mimicry(test, (puppetry_test::kinect_dir() / "MIMICRY.tsv").string(), false);
+  eval::Options tt = opt;
+  tt.protocol = eval::Protocol::TrainTest;
+  const eval::Scores s2 = eval::evaluate(test, tt);
+  CHECK(s2.windows > 1000);
+  CHECK(s2.other_rows > 1000);
+  long cmu_train = 0;
+  for (const auto& w : test.db.windows) cmu_train += w.label >= 0 && test.clip_train[static_cast<std::size_t>(w.clip)] ? 1 : 0;
+  CHECK(s2.folds == 1);
+  CHECK(s2.training_windows == cmu_train);  // the CMU clips only
+  fs::remove_all(a);
+}
+
+TEST_CASE("eval: bad MIMICRY rows are file:line errors", "[eval][mimicry]") {
+  const fs::path d = temp_dir("bad_mimicry");
+  const std::string header = "file\tformat\tsubject\tclass\tfirst\tlast\taction\tnote\n";
+  std::ofstream(d / "missing.tsv") << header << "msr_action3d/none.txt\tmsr-action3d\ts01\trun_forward\t1\t30\tjogging\t\n";
+  std::ofstream(d / "class.tsv") << header << "a.txt\tutkinect\ts01\twalk_forward\t1\t30\twalk\t\n"
+                                 << "a.txt\tutkinect\ts01\tskipping\t40\t90\tskip\t\n";
+  std::ofstream(d / "other.tsv") << header << "a.txt\tutkinect\ts01\tother:\t1\t30\t\t\n";
+  std::ofstream(d / "range.tsv") << header << "a.txt\tutkinect\ts01\tidle\t90\t30\t\t\n";
+  eval::LoadedData data;
+  CHECK_THROWS_WITH(eval::add_mimicry(data, (d / "missing.tsv").string(), true),
+                    Catch::Contains("missing.tsv:2: file 'msr_action3d/none.txt' not found"));
+  CHECK_THROWS_WITH(eval::add_mimicry(data, (d / "class.tsv").string(), true), Catch::Contains("class.tsv:3: unknown class 'skipping'"));
+  CHECK_THROWS_WITH(eval::add_mimicry(data, (d / "other.tsv").string(), true), Catch::Contains("other.tsv:2:"));
+  CHECK_THROWS_WITH(eval::add_mimicry(data, (d / "range.tsv").string(), true), Catch::Contains("range.tsv:2: first 90 is after last 30"));
+  CHECK_THROWS_WITH(eval::add_mimicry(data, (d / "nope.tsv").string(), true), Catch::Contains("nope.tsv"));
+  CHECK(data.db.clips.empty());
+  fs::remove_all(d);
+}
+
+#ifdef PUPPETRY_EVAL_EXE
+TEST_CASE("eval: the program's --mimicry prints what it added and keeps the JSON keys", "[eval][real][mimicry][cli]") {
+  PUPPETRY_REQUIRE_DATA(puppetry_test::cmu_dir(), "CMU clips");
+  PUPPETRY_REQUIRE_DATA(puppetry_test::kinect_dir(), "Kinect recordings");
+  const fs::path a = temp_dir("mimicry_cli");
+  write_index(a, {"16/16_15.amc", "16/16_35.amc", "16/16_01.amc", "02/02_01.amc", "13/13_39.amc"});
+  const std::string base = std::string("timeout 300 \"") + PUPPETRY_EVAL_EXE + "\" --quiet --protocol subject-loo --train \"" +
+                           (a / "INDEX.tsv").string() + "\"";
+  const std::string mim = " --mimicry \"" + (puppetry_test::kinect_dir() / "MIMICRY.tsv").string() + "\"";
+  auto run = [&](const std::string& args, const fs::path& out) {
+    return std::system((base + args + " > \"" + out.string() + "\" 2> \"" + out.string() + ".err\"").c_str());
+  };
+  REQUIRE(run(" --json", a / "plain.json") == 0);
+  REQUIRE(run(" --json" + mim, a / "mimicry.json") == 0);
+  REQUIRE(run(mim, a / "mimicry.txt") == 0);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream f(p);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  };
+  const auto j0 = nlohmann::json::parse(slurp(a / "plain.json")), j1 = nlohmann::json::parse(slurp(a / "mimicry.json"));
+  for (const auto& [k, v] : j0.items()) CHECK(j1.contains(k));
+  CHECK(j1["windows"] == j0["windows"]);
+  CHECK(j1["training_windows_per_fold"].get<double>() > j0["training_windows_per_fold"].get<double>() + 1000);
+  CHECK(slurp(a / "mimicry.json.err").find("--mimicry") != std::string::npos);  // the report goes to stderr with --json
+  const std::string text = slurp(a / "mimicry.txt");
+  CHECK(text.find("14 persons") != std::string::npos);
+  CHECK(text.find("training-only in every fold") != std::string::npos);
+  CHECK(text.find("training windows per fold") != std::string::npos);
+  // The same index for training and testing is refused.
+  CHECK(run(mim + " --test-mimicry \"" + (puppetry_test::kinect_dir() / "MIMICRY.tsv").string() + "\"", a / "same.txt") != 0);
+  CHECK(slurp(a / "same.txt.err").find("name the same index") != std::string::npos);
+  fs::remove_all(a);
+}
+#endif
