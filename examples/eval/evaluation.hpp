@@ -102,7 +102,7 @@ inline void add_index(LoadedData& data, const std::string& index_path, bool trai
 struct MimicryAdded {
   std::string path;
   bool train = true;
-  int persons = 0, clips = 0, other_clips = 0;
+  int persons = 0, clips = 0, other_clips = 0, other_rows = 0;
   long frames = 0, other_frames = 0;
   std::map<std::string, long> frames_per_class;  ///< database motions (standing frames count as idle)
   std::vector<std::string> calibration_errors;  ///< persons whose standing calibration failed (left uncalibrated)
@@ -111,17 +111,20 @@ struct MimicryAdded {
 /// Adds the rows of a MIMICRY.tsv index (utkinect / msr-action3d recordings, the format of
 /// ../shared/data/kinect/MIMICRY.tsv) as performer-space examples (performer::add_mimicry_index:
 /// each person calibrated on their standing frames, database-motion rows and UTKinect standing
-/// frames (idle) as examples, other:... rows as clips outside the database). `train`: the
-/// examples are training-only (never scored, in every fold: they are other people than the
-/// database's subjects, so no protocol holds them out); else test-only (scored, never trained:
-/// other:... rows are the negatives). Errors name the index and line (unknown class, missing file).
+/// frames (idle) as examples). `train`: the examples are training-only (never scored, in every
+/// fold: they are other people than the database's subjects, so no protocol holds them out);
+/// other:... rows are then counted (other_rows) but not added: the recogniser trains on database
+/// motions only. Else test-only (scored, never trained), other:... rows added as clips outside
+/// the database: the negatives. Errors name the index and line (unknown class, missing file).
 inline MimicryAdded add_mimicry(LoadedData& data, const std::string& tsv, bool train) {
   MimicryAdded a;
   a.path = tsv;
   a.train = train;
-  datasets::check_mimicry_classes(datasets::read_mimicry(tsv), data.db.motions, tsv);
+  const auto rows = datasets::read_mimicry(tsv);
+  datasets::check_mimicry_classes(rows, data.db.motions, tsv);
+  for (const auto& r : rows) a.other_rows += r.in_database() ? 0 : 1;
   performer::ExampleOptions eo;
-  eo.others = true;
+  eo.others = !train;
   const std::size_t before = data.db.clips.size();
   const performer::MimicryTraining t = performer::add_mimicry_index(data.db, tsv, "", eo);
   a.persons = static_cast<int>(t.calibrations.size());

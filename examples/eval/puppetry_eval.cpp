@@ -281,8 +281,10 @@ int main(int argc, char** argv) {
       std::fprintf(o, "%s %s: %d persons, %d example clips (%ld frames at 30 Hz:", a.train ? "--mimicry" : "--test-mimicry",
                    a.path.c_str(), a.persons, a.clips, a.frames);
       for (const auto& [cls, n] : a.frames_per_class) std::fprintf(o, " %s %ld", cls.c_str(), n);
-      std::fprintf(o, "), %d other:... clips (%ld frames) %s\n", a.other_clips, a.other_frames,
-                   a.train ? "outside the database (never trained on)" : "as negatives");
+      if (a.train)
+        std::fprintf(o, "); %d other:... rows not used (outside the database: scored as negatives with --test-mimicry)\n", a.other_rows);
+      else
+        std::fprintf(o, "), %d other:... clips (%ld frames) as negatives\n", a.other_clips, a.other_frames);
       for (const auto& e : a.calibration_errors) std::fprintf(o, "  uncalibrated (standing calibration failed): %s\n", e.c_str());
     }
     if (!mimicry.empty())
@@ -354,7 +356,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     const eval::Scores s = eval::evaluate(data, opt);
-    if (json) std::cout << to_json(s, opt, combinations).dump(2) << "\n";
+    if (json) {
+      nlohmann::json j = to_json(s, opt, combinations);
+      for (const auto& a : added)
+        j["mimicry"].push_back({{"index", a.path}, {"use", a.train ? "train" : "test"}, {"persons", a.persons}, {"clips", a.clips},
+                                {"frames", a.frames}, {"frames_per_class", a.frames_per_class}, {"other_rows", a.other_rows},
+                                {"other_clips", a.other_clips}});
+      std::cout << j.dump(2) << "\n";
+    }
     else print_text(s, opt, combinations);
     if (!svg.empty())
       write_svg(svg, s, std::string(opt.method == eval::Method::Paper ? "paper mode" : "default recogniser") + ", " +

@@ -215,7 +215,8 @@ TEST_CASE("eval: --mimicry adds performer-space examples to training only; the s
   CHECK(m.frames_per_class.count("run_forward"));
   CHECK(m.frames_per_class.count("walk_forward"));
   CHECK(m.frames_per_class.count("idle"));
-  CHECK(m.other_clips > 0);
+  CHECK(m.other_rows > 50);
+  CHECK(m.other_clips == 0);  // training-only: other:... rows are not added
   REQUIRE(data.clip_train.size() == data.db.clips.size());
   REQUIRE(data.clip_test.size() == data.db.clips.size());
   for (std::size_t c = cmu_clips; c < data.db.clips.size(); ++c) {
@@ -287,6 +288,9 @@ TEST_CASE("eval: the program's --mimicry prints what it added and keeps the JSON
   const auto j0 = nlohmann::json::parse(slurp(a / "plain.json")), j1 = nlohmann::json::parse(slurp(a / "mimicry.json"));
   for (const auto& [k, v] : j0.items()) CHECK(j1.contains(k));
   CHECK(j1["windows"] == j0["windows"]);
+  REQUIRE(j1["mimicry"].size() == 1);
+  CHECK(j1["mimicry"][0]["use"] == "train");
+  CHECK(j1["mimicry"][0]["persons"] == 14);
   CHECK(j1["training_windows_per_fold"].get<double>() > j0["training_windows_per_fold"].get<double>() + 1000);
   CHECK(slurp(a / "mimicry.json.err").find("--mimicry") != std::string::npos);  // the report goes to stderr with --json
   const std::string text = slurp(a / "mimicry.txt");
