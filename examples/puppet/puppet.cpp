@@ -175,6 +175,7 @@ int play(const Args& a, const puppet::Database& db, R recogniser, Stream& in, co
          double end_time, Stop&& stop) {
   puppet::Puppet<R> p(db, std::move(recogniser), a.quiet);
   PerformerCalibration cal;
+  nlohmann::json calibration;  // summary.json "calibration" (with --calibrate)
   TrackerFrame f;
   if (a.calibrate) {
     std::vector<TrackerFrame> buf, stance;
@@ -190,6 +191,9 @@ int play(const Args& a, const puppet::Database& db, R recogniser, Stream& in, co
     const puppet::StandingResult r = puppet::standing_calibration(db, stance, resets, a.calibrate_seconds, a.calibrate_pose);
     puppet::print_standing(r, a.calibrate_seconds, a.calibrate_pose);
     cal = r.calibration;
+    calibration = {{"seconds", a.calibrate_seconds}, {"frames", r.frames}, {"still_frames", r.still}, {"tilt_deg", r.measured.tilt_degrees()},
+                   {"floor_y", r.floor_y}, {"performer_height", r.performer_height}, {"size_ratio", r.measured.size_ratio()},
+                   {"pose_map", a.calibrate_pose}};
     for (auto& g : stance) cal.apply(g);
     p.controller().calibrate(stance.data(), static_cast<int>(stance.size()));
     for (std::size_t k = 0; k < buf.size(); ++k) {
@@ -211,7 +215,9 @@ int play(const Args& a, const puppet::Database& db, R recogniser, Stream& in, co
   puppet::write_page((out / "index.html").string(), db, p.run(), name + " -> " + fs::path(db.index_path).parent_path().filename().string() +
                      " database (" + a.mode + " recogniser)", truth);
   const puppet::Summary s = puppet::summarise(p.run(), truth);
-  std::ofstream((out / "summary.json").string()) << puppet::summary_json(s, name, p.run().finite).dump(1) << "\n";
+  nlohmann::json summary = puppet::summary_json(s, name, p.run().finite);
+  if (!calibration.is_null()) summary["calibration"] = calibration;
+  std::ofstream((out / "summary.json").string()) << summary.dump(1) << "\n";
   if (!a.quiet) puppet::print_summary(s);
   if (!p.run().finite) throw Error("the character's pose went non-finite (a bug: please report it with the input)");
   std::printf("puppetry-puppet: %zu frames -> %s\n", p.run().times.size(), (out / "index.html").string().c_str());

@@ -331,6 +331,8 @@ TEST_CASE("--calibrate: a standing start gives sane tilt, floor and size; a movi
   CHECK(ratio < 1.2);                   // the demo database's character is the same body
   const auto summary = read_json(dir / "ok" / "summary.json");
   CHECK(summary["finite"].get<bool>());
+  CHECK(summary["calibration"]["tilt_deg"].get<double>() == Approx(tilt).margin(0.06));
+  CHECK(summary["calibration"]["size_ratio"].get<double>() == Approx(ratio).margin(0.006));
   CHECK(summary["agreement"].get<double>() > 0.5);
   // A take that starts jogging: not standing still.
   REQUIRE(puppet("--recording " + q(demo_file("mimicry.jsonl")) + " --teach run_forward --teach-from 24.5 --teach-seconds 4 --out " +
