@@ -31,7 +31,9 @@ namespace {
 
 const char* kUsage =
     "usage: puppetry-puppet SOURCE [--database INDEX.tsv | --clips DIR] [--labels JSON] [--mode default|paper]\n"
+    "                       [--mimicry FILE]... [--no-mimicry] [--examples TEACH.jsonl]... [--calibrate [SECONDS]]\n"
     "                       [--out DIR] [--quiet]\n"
+    "       puppetry-puppet SOURCE --teach CLASS [--teach-seconds S] [--teach-from T] --out TEACH.jsonl\n"
     "  SOURCE: --recording FILE | --kinect-dataset utkinect|msr-action3d FILE |\n"
     "          --performer-asf ASF --performer-amc AMC [--splice PART=AMC] [--scale S] [--noise SIGMA] [--seed N] |\n"
     "          --openni [URI]   (live OpenNI2/NiTE2 sensor or .oni file; Ctrl-C ends the take)\n"
