@@ -238,18 +238,16 @@ def figures(results):
         out.append(("mask_vs_exhaustive_2^14", "MaskSearch vs ExhaustiveSearch at 2^14 = 16384 combinations: "
                     "%.0fx faster (%s us vs %s us; target >= 100x)" % (r, fmt_us(mask[n14]["time_us"]),
                                                                      fmt_us(exh[n14]["time_us"])), r))
+    pts = [n for n in (472, 8192, 2 ** 14) if n in mask and n in exh]
+    if pts:
+        out.append(("exhaustive_over_mask", "ExhaustiveSearch / MaskSearch time: " + ", ".join(
+            "%.1fx at %d" % (exh[n]["time_us"] / mask[n]["time_us"], n) for n in pts) + " (same run)", None))
     for fam, d in (("ExhaustiveSearch", exh), ("MaskSearch", mask)):
         if 472 in d and 472 in base:
             r = base[472]["time_us"] / d[472]["time_us"]
             out.append(("%s_vs_baseline_472" % fam, "%s vs baseline at 472 combinations: %.1fx faster "
                         "(%s us vs %s us; target >= 10x)" % (fam, r, fmt_us(d[472]["time_us"]),
                                                              fmt_us(base[472]["time_us"])), r))
-    prop = dict(series(results, "BM_ProposalBlockedExhaustive"))
-    if 472 in prop and 472 in base:
-        r = base[472]["time_us"] / prop[472]["time_us"]
-        out.append(("proposal_vs_baseline_472", "(proposal, bench tree) blocked exhaustive vs baseline at 472: %.1fx faster "
-                    "(%s us); %.1fx faster than ExhaustiveSearch" % (r, fmt_us(prop[472]["time_us"]),
-                                                                   exh[472]["time_us"] / prop[472]["time_us"] if 472 in exh else float("nan")), r))
     for fam, d in (("Baseline", base), ("ExhaustiveSearch", exh)):
         if d:
             rates = [(n, n / (r["time_us"] * 1e-6)) for n, r in d.items()]
@@ -293,10 +291,9 @@ def markdown(results, machine, figs, path):
     base = dict(series(results, "BM_BaselineSearch"))
     exh = dict(series(results, "BM_ExhaustiveSearch"))
     mask = dict(series(results, "BM_MaskSearch"))
-    prop = dict(series(results, "BM_ProposalBlockedExhaustive"))
     o.append("| combinations | table | baseline µs | ExhaustiveSearch µs | MaskSearch µs | exhaustive / mask | "
-             "baseline / exhaustive | paper ms/frame |" + (" proposal: blocked exhaustive µs |" if prop else ""))
-    o.append("|---:|---|---:|---:|---:|---:|---:|---:|" + ("---:|" if prop else ""))
+             "baseline / exhaustive | paper ms/frame |")
+    o.append("|---:|---|---:|---:|---:|---:|---:|---:|")
     paper = dict(PAPER_POINTS)
     for n in sorted(set(base) | set(exh) | set(mask)):
         label = next((d[n]["label"] for d in (base, exh, mask) if n in d and d[n]["label"]), "")
@@ -304,16 +301,11 @@ def markdown(results, machine, figs, path):
         o.append("| %d | %s | %s | %s | %s | %s | %s | %s |" % (
             n, label, fmt_us(b), fmt_us(e), fmt_us(m),
             "%.0f" % (e / m) if e and m else "—", "%.1f" % (b / e) if b and e else "—",
-            "%.1f (%g fps)" % (1e3 / paper[n], paper[n]) if n in paper else "")
-                 + (" %s |" % fmt_us(prop[n]["time_us"] if n in prop else None) if prop else ""))
+            "%.1f (%g fps)" % (1e3 / paper[n], paper[n]) if n in paper else ""))
     o.append("")
     o.append("Table labels: `paper` = the paper's 9 motions (5 active joints for idle/walk/run, 7 for the jumps) "
              "on 15 tracker joints; `MxK/J` = M motions with K active joints each on J recogniser joints. "
              "The paper's column is 1/fps of its whole application on a 2017 Intel i7 (Sect. 6.2.1), not a search time.")
-    if prop:
-        o.append("")
-        o.append("`proposal`: `benchmarks/puppetry-bench/proposals/blocked_exhaustive.hpp`, a faster exhaustive walk "
-                 "(same answers) offered to the owner of `exhaustive_search.hpp`; not library code.")
     o.extend(knn_section(results))
     o.extend(simple_section(results, "Feature extraction (one window)", ("BM_PaperFeatures", "BM_HeadingFeatures")))
     o.extend(simple_section(results, "Per frame", ("BM_RecogniserPush", "BM_Update")))

@@ -18,7 +18,8 @@ if(TARGET puppetry::json)
   target_link_libraries(puppetry-bench PRIVATE puppetry::json)
   target_compile_definitions(puppetry-bench PRIVATE PUPPETRY_BENCH_HAVE_JSON=1)
 endif()
-target_include_directories(puppetry-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PUPPETRY_SOURCE_DIR}/examples)
+# tests/support: synthetic_frames.hpp, the frame generator shared with tests/alloc.
+target_include_directories(puppetry-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PUPPETRY_SOURCE_DIR}/examples ${PUPPETRY_SOURCE_DIR}/tests/support)
 target_compile_definitions(puppetry-bench PRIVATE
   PUPPETRY_SOURCE_DIR="${PUPPETRY_SOURCE_DIR}"
   PUPPETRY_DEFAULT_DATA="${PUPPETRY_DEFAULT_DATA}")

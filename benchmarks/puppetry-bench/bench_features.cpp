@@ -1,7 +1,7 @@
 // puppetry-bench — feature extraction for one window (paper Eq. 1-2 and the default recogniser's
 // richer heading-frame set, DESIGN.md items 1 and 6): 15 tracker joints and 31 (the full CMU
 // skeleton), windows of 8 frames (256 ms at 30 Hz) and 31 frames (256 ms at 120 Hz).
-#include "synthetic_frames.hpp"
+#include <synthetic_frames.hpp>  // tests/support
 
 #include <benchmark/benchmark.h>
 
@@ -14,7 +14,7 @@ namespace {
 
 puppetry::FeatureWindow filled_window(int frames, int joints, double rate_hz) {
   puppetry::FeatureWindow w(frames);
-  for (int k = 0; k < frames; ++k) w.push(puppetry_bench::synthetic_frame(k, joints, rate_hz));
+  for (int k = 0; k < frames; ++k) w.push(puppetry_support::synthetic_frame(k, joints, rate_hz));
   return w;
 }
 
@@ -52,7 +52,7 @@ void BM_HeadingFeatures(benchmark::State& state) {
   const double rate = frames > 8 ? 120.0 : 30.0;
   const puppetry::HeadingFeatures fs(parts);
   puppetry::FeatureWindow w(frames);
-  for (int k = 0; k < frames; ++k) w.push(puppetry_bench::synthetic_frame(k, joints, rate));
+  for (int k = 0; k < frames; ++k) w.push(puppetry_support::synthetic_frame(k, joints, rate));
   std::vector<double> out(static_cast<std::size_t>(fs.dims()));
   for (auto _ : state) {
     fs.compute(w, rate, out.data());

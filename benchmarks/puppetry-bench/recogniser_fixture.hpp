@@ -6,7 +6,7 @@
 
 #include "bench_data.hpp"
 #include "cmu_fixture.hpp"
-#include "synthetic_frames.hpp"
+#include <synthetic_frames.hpp>  // tests/support
 
 #include <puppetry/motion_database.hpp>
 #include <puppetry/recogniser.hpp>
@@ -29,12 +29,7 @@ struct TrainedRecogniser {
   std::string source;                          ///< "CMU (47 clips)" or "synthetic"
 };
 
-/// Synthetic motion i: frame k, the 15 TrackerJoints swinging at a motion-specific rate.
-inline puppetry::TrackerFrame synthetic_motion_frame(int motion, int k, double rate) {
-  puppetry::TrackerFrame f = synthetic_frame(k * (motion + 1), puppetry::kTrackerJointCount, rate * (motion + 1));
-  f.time = k / rate;
-  return f;
-}
+using puppetry_support::synthetic_motion_frame;
 
 inline const TrainedRecogniser& trained_recogniser() {
   static const TrainedRecogniser r = [] {

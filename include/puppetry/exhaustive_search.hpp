@@ -9,15 +9,11 @@
 
 namespace puppetry {
 
-/// Walks every entry (i, S) of the table and keeps the best valid one:
-///   valid(i, S)  ⇔  motion i's constrained gate passes and every joint of S is within both of
-///                   its thresholds (|p̌−p̄| <= τp and |v̌−v̄| <= τv);
-///   better       ⇔  larger |S|/|active(i)| (compared exactly as |S|·|A'| > |S'|·|A|), then
-///                   smaller d = d_p/σp + d_v/σv; on equal ratio and equal d the lower table
-///                   index (motions are visited in ascending order; within a motion only one
-///                   entry, its largest valid S, can reach the motion's best ratio).
-/// No valid entry → index 0 (DM). A motion's entries (ranks 0 .. 2^|active|−1, rank 0 the empty
-/// set) are walked in blocks of 8 consecutive ranks b..b+7 (b a multiple of 8). Per block:
+/// Walks every entry (i, S) of the table and keeps the best valid one (validity, order and tie
+/// rule: PaperModel, paper_model.hpp; motions are visited in ascending order, and within a motion
+/// only one entry, its largest valid S, can reach the motion's best ratio). A motion's entries
+/// (ranks 0 .. 2^|active|−1, rank 0 the empty set) are walked in blocks of 8 consecutive ranks
+/// b..b+7 (b a multiple of 8). Per block:
 ///   * the block base's d_p / d_v sums by the rank recurrence sum[b] = sum[b without its lowest
 ///     bit] + e[lowest bit of b] (b without its lowest bit is again a block base, so only bases are
 ///     stored: the scratch holds 2^|active| / 8 + 1 pairs for the largest motion, allocated at

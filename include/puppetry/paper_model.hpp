@@ -31,7 +31,17 @@ struct SearchResult {
   double distance = 0.0;
 };
 
-/// The model both paper searches read: per motion its active joints (compacted: the k-th active
+/// The model both paper searches read, and the semantics they share (DESIGN item 5). For a query
+/// and a `still` mask, table entry (i, S) is
+///   valid   ⇔  motion i's constrained joints are all in `still` (the gate), and every joint of S
+///              is within both of its thresholds (|p̌−p̄| <= τp and |v̌−v̄| <= τv; NaN never is);
+///   better  ⇔  larger |S|/|active(i)| (compared exactly as |S|·|A'| > |S'|·|A|), then smaller
+///              d = d_p/σp + d_v/σv (combined()); on equal ratio and equal d the lower table index.
+/// The search returns the best valid entry, or index 0 (DM) when none is valid. ExhaustiveSearch
+/// finds it by visiting every entry (Algorithm 1), MaskSearch by one candidate per motion; both
+/// sum d_p / d_v over S from the highest joint to the lowest, so they agree bit for bit.
+///
+/// Layout: per motion its active joints (compacted: the k-th active
 /// joint of motion i sits at slot offset(i) + k, in ascending joint order), the means and
 /// thresholds gathered in that order, the constrained masks, σp/σv, and the table. Queries are
 /// in the thresholds' feature layout (PaperFeatures by default; any FeatureSet's layout through
@@ -100,6 +110,14 @@ class PaperModel {
     slot_offset_.push_back(static_cast<int>(slot_joint_.size()));
     scalar_ = true;
     for (std::size_t x = 0; x < slot_pn_.size(); ++x) scalar_ = scalar_ && slot_pn_[x] == 1 && slot_vn_[x] == 1;
+    if (scalar_)  // the one position / velocity dimension of each slot and its mean, side by side
+      for (std::size_t x = 0; x < slot_pd_.size(); ++x) {
+        const std::size_t pb = static_cast<std::size_t>(slot_pd_[x]), vb = static_cast<std::size_t>(slot_vd_[x]);
+        qp_.push_back(dim_[pb]);
+        qv_.push_back(dim_[vb]);
+        mp_.push_back(dim_mean_[pb]);
+        mv_.push_back(dim_mean_[vb]);
+      }
     for (int k = 0; k < 32; ++k) body_part_[static_cast<std::size_t>(k)] = k < kTrackerJointCount ? body_part_of(k) : -1;
   }
 
@@ -135,11 +153,10 @@ class PaperModel {
       if (scalar_) {  // one dimension per joint and group (PaperFeatures): the same arithmetic, unrolled
         for (int s = b; s < e; ++s) {
           const std::size_t x = static_cast<std::size_t>(s);
-          const std::size_t pb = static_cast<std::size_t>(slot_pd_[x]), vb = static_cast<std::size_t>(slot_vd_[x]);
-          const S ap = q[dim_[pb]] - dim_mean_[pb], av = q[dim_[vb]] - dim_mean_[vb];
+          const S ap = q[qp_[x]] - mp_[x], av = q[qv_[x]] - mv_[x];
           e_p[x] = ap * ap;
           e_v[x] = av * av;
-          if (std::abs(ap) <= tau_p_[x] && std::abs(av) <= tau_v_[x]) in |= std::uint32_t(1) << (s - b);
+          in |= std::uint32_t(std::abs(ap) <= tau_p_[x] && std::abs(av) <= tau_v_[x]) << (s - b);
         }
         const bool gate = (constrained_[static_cast<std::size_t>(i)] & ~still) == 0;
         in_rank[i] = gate ? in : 0u;
@@ -159,25 +176,58 @@ class PaperModel {
 
   /// d = (sp/n)/σp + (sv/n)/σv from the sums of squared differences over n joints (Eq. 3-4).
   S combined(S sp, S sv, int n) const {
-    const S dp = sp / S(n);
-    const S dv = sv / S(n);
+    S dp, dv;
+    return combined(sp, sv, n, dp, dv);
+  }
+  /// As combined(sp, sv, n), also giving dp = sp/n and dv = sv/n.
+  S combined(S sp, S sv, int n, S& dp, S& dv) const {
+    dp = sp / S(n);
+    dv = sv / S(n);
     return dp / thresholds_.sigma_p + dv / thresholds_.sigma_v;
   }
 
+  /// true when every slot reads one position and one velocity dimension (PaperFeatures, or a
+  /// layout like it): then scalar_slots() describes the model.
+  bool scalar() const { return scalar_; }
+  /// Per slot s (scalar() models only): the query dimension of its position (qp[s]) and
+  /// velocity (qv[s]), the motion's means there (mp, mv), the thresholds (tp, tv) and the joint.
+  /// prepare() computes a_p = q[qp[s]] − mp[s], a_v likewise, from exactly these values.
+  struct ScalarSlots {
+    const int* qp;
+    const int* qv;
+    const S* mp;
+    const S* mv;
+    const S* tp;
+    const S* tv;
+    const int* joint;
+  };
+  ScalarSlots scalar_slots() const { return {qp_.data(), qv_.data(), mp_.data(), mv_.data(), tau_p_.data(), tau_v_.data(), slot_joint_.data()}; }
+
   /// The result for table entry `index` given its sums (index 0: the DM result).
   SearchResult result(int index, S sp, S sv) const {
+    if (index <= 0) return SearchResult();
+    const Combination& c = table_[index];
+    const int n = popcount_u32(c.g_mc);
+    S dp, dv;
+    const S d = combined(sp, sv, n, dp, dv);
+    return result(index, n, popcount_u32(table_.active(c.motion)), dp, dv, d);
+  }
+
+  /// The same result from what a search already holds for entry `index` (> 0): n = |S|,
+  /// a = |active(motion)|, dp = sp / n, dv = sv / n and d = combined(sp, sv, n), all as computed
+  /// by combined(); nothing is recomputed.
+  SearchResult result(int index, int n, int a, S dp, S dv, S d) const {
     SearchResult r;
-    if (index <= 0) return r;
     const Combination& c = table_[index];
     r.index = index;
     r.motion = c.motion;
     r.g_mc = c.g_mc;
     r.g_u = c.g_u;
-    r.matched = popcount_u32(c.g_mc);
-    r.active = popcount_u32(table_.active(c.motion));
-    r.d_p = double(sp / S(r.matched));
-    r.d_v = double(sv / S(r.matched));
-    r.distance = double(combined(sp, sv, r.matched));
+    r.matched = n;
+    r.active = a;
+    r.d_p = double(dp);
+    r.d_v = double(dv);
+    r.distance = double(d);
     return r;
   }
 
@@ -220,6 +270,8 @@ class PaperModel {
   std::vector<int> dim_;                                    // query dimensions read by the slots
   std::vector<S> dim_mean_;                                 // the motion's mean of each
   std::vector<S> tau_p_, tau_v_;
+  std::vector<int> qp_, qv_;  // scalar_ models, per slot: the query dimension of its position / velocity
+  std::vector<S> mp_, mv_;    // and the motion's mean there
   bool scalar_ = true;  // every slot has exactly one position and one velocity dimension
   std::array<int, 32> body_part_{};
 };

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <puppetry/tracker_frame.hpp>
+#include <synthetic_frames.hpp>  // tests/support
 
 #include <cmath>
 #include <memory>
@@ -15,23 +16,10 @@
 
 namespace {
 
-/// A performer swinging arms and legs in place: frame k at rate_hz with `joints` joints.
+/// A performer swinging arms and legs in place (tests/support/synthetic_frames.hpp, shared with
+/// puppetry-bench): frame k at rate_hz with `joints` joints.
 puppetry::TrackerFrame frame_at(int k, int joints = puppetry::kTrackerJointCount, double rate_hz = 30.0) {
-  using namespace puppetry;
-  static const double rest15[kTrackerJointCount][3] = {
-      {0, 1.65, 0},     {0, 1.45, 0},     {0.18, 1.42, 0},  {-0.18, 1.42, 0}, {0.22, 1.15, 0},
-      {-0.22, 1.15, 0}, {0.24, 0.88, 0},  {-0.24, 0.88, 0}, {0, 1.15, 0},     {0.1, 0.95, 0},
-      {-0.1, 0.95, 0},  {0.1, 0.5, 0.02}, {-0.1, 0.5, 0.02}, {0.1, 0.08, 0},  {-0.1, 0.08, 0}};
-  TrackerFrame f;
-  f.time = k / rate_hz;
-  f.joint_count = joints;
-  for (int j = 0; j < joints; ++j) {
-    const double* r = rest15[j % kTrackerJointCount];
-    const double a = 0.05 + 0.01 * (j % 7), w = 6.0 + 0.3 * j;
-    f.position[j] = Eigen::Vector3d(r[0], r[1] + a * std::sin(w * f.time + j), r[2] + a * std::cos(w * f.time + 0.5 * j));
-    f.confidence[j] = 1.0f;
-  }
-  return f;
+  return puppetry_support::synthetic_frame(k, joints, rate_hz);
 }
 
 }  // namespace
@@ -204,11 +192,7 @@ TEST_CASE("alloc: ExhaustiveSearch::run and MaskSearch::run allocate nothing", "
 namespace {
 
 /// Synthetic motion i (the 15 TrackerJoints swinging at a motion-specific rate), frame k.
-puppetry::TrackerFrame motion_frame(int motion, int k, double rate = 30.0) {
-  puppetry::TrackerFrame f = frame_at(k * (motion + 1), puppetry::kTrackerJointCount, rate * (motion + 1));
-  f.time = k / rate;
-  return f;
-}
+puppetry::TrackerFrame motion_frame(int motion, int k, double rate = 30.0) { return puppetry_support::synthetic_motion_frame(motion, k, rate); }
 
 }  // namespace
 

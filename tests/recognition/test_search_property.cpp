@@ -388,3 +388,49 @@ TEST_CASE("Generic feature layouts: thresholds from windows, searches agree, tra
       CHECK(a.mean_v[a.at(i, k)] == b.mean[std::size_t(i * 10 + 5 + k)]);
     }
 }
+
+TEST_CASE("MaskSearch's portable pass (double) agrees with ExhaustiveSearch", "[recognition][search][property]") {
+  // MaskSearch<float> takes the SSE2 pass on x86-64; MaskSearch<double> always takes the
+  // portable one. The same random databases, in double.
+  std::mt19937 rng(777u);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  long queries = 0, non_dm = 0;
+  for (int db_i = 0; db_i < 60; ++db_i) {
+    const RandomDb db = random_db(rng, 9);
+    const PaperModel<float>& mf = *db.model;
+    const PaperThresholds<float>& tf = mf.thresholds();
+    PaperThresholds<double> td;
+    td.motions = tf.motions;
+    td.joints = tf.joints;
+    auto widen = [](const std::vector<float>& v) { return std::vector<double>(v.begin(), v.end()); };
+    td.mean_p = widen(tf.mean_p);
+    td.mean_v = widen(tf.mean_v);
+    td.max_dev_p = widen(tf.max_dev_p);
+    td.max_dev_v = widen(tf.max_dev_v);
+    td.tau_p = widen(tf.tau_p);
+    td.tau_v = widen(tf.tau_v);
+    td.sigma_p = tf.sigma_p;
+    td.sigma_v = tf.sigma_v;
+    std::vector<JointMask> constrained;
+    for (int i = 0; i < mf.motions(); ++i) constrained.push_back(mf.constrained(i));
+    auto md = std::make_shared<const PaperModel<double>>(mf.table().active_masks(), constrained, td);
+    REQUIRE(md->scalar());
+    ExhaustiveSearch<double> ex(md);
+    MaskSearch<double> ms(md);
+    for (int qi = 0; qi < 200; ++qi) {
+      const int kind = qi % 10 == 0 ? 1 : qi % 10 == 1 ? 3 : 0;
+      const std::vector<float> qf = random_query(rng, db, kind);
+      const std::vector<double> q(qf.begin(), qf.end());
+      const JointMask still = u(rng) < 0.3f ? JointMask(rng()) : kAllJoints;
+      const SearchResult a = ex.run(q.data(), still), b = ms.run(q.data(), still);
+      REQUIRE(a.index == b.index);
+      REQUIRE(a.distance == b.distance);
+      REQUIRE(a.d_p == b.d_p);
+      REQUIRE(a.d_v == b.d_v);
+      non_dm += a.index != 0;
+      ++queries;
+    }
+  }
+  CHECK(queries == 12000);
+  CHECK(non_dm > 3000);
+}

@@ -1,17 +1,19 @@
-// puppetry-bench — synthetic tracker frames (a performer swinging arms and legs in place) for the
-// feature and recogniser benchmarks: the cost of a feature set depends on joints x frames only.
+// puppetry — synthetic tracker frames (a performer swinging arms and legs in place), shared by the
+// tests (tests/alloc) and the benchmarks (puppetry-bench's feature and recogniser cases): the cost
+// of a feature set depends on joints × frames only, and an allocation test only needs valid frames.
 #pragma once
 
 #include <puppetry/tracker_frame.hpp>
 
 #include <cmath>
 
-namespace puppetry_bench {
+namespace puppetry_support {
 
 /// Frame k at `rate_hz` with `joints` joints (<= TrackerFrame::kMaxJoints): joint j on a small
 /// circle around a rest point, all tracked. For 15 joints the rest points are a standing
-/// TrackerJoint skeleton (so heading features see sensible hip and shoulder lines).
-inline puppetry::TrackerFrame synthetic_frame(int k, int joints, double rate_hz = 30.0) {
+/// TrackerJoint skeleton (so heading features see sensible hip and shoulder lines); joints beyond
+/// 15 reuse those rest points, shifted by 1 cm per round.
+inline puppetry::TrackerFrame synthetic_frame(int k, int joints = puppetry::kTrackerJointCount, double rate_hz = 30.0) {
   using namespace puppetry;
   static const double rest15[kTrackerJointCount][3] = {
       {0, 1.65, 0},     {0, 1.45, 0},     {0.18, 1.42, 0},  {-0.18, 1.42, 0}, {0.22, 1.15, 0},
@@ -32,4 +34,12 @@ inline puppetry::TrackerFrame synthetic_frame(int k, int joints, double rate_hz 
   return f;
 }
 
-}  // namespace puppetry_bench
+/// Synthetic motion i: frame k at `rate`, the 15 TrackerJoints swinging at a motion-specific rate
+/// (synthetic_frame sped up (motion + 1) times).
+inline puppetry::TrackerFrame synthetic_motion_frame(int motion, int k, double rate = 30.0) {
+  puppetry::TrackerFrame f = synthetic_frame(k * (motion + 1), puppetry::kTrackerJointCount, rate * (motion + 1));
+  f.time = k / rate;
+  return f;
+}
+
+}  // namespace puppetry_support
