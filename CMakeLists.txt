@@ -35,6 +35,9 @@ include(PuppetryComponents)
 puppetry_define_components()
 
 if(PUPPETRY_SANITIZE)
+  # PUPPETRY_SANITIZE=1 is visible to the code: a test whose cost is only data volume may use a
+  # smaller size under the sanitizers (each such test says so where it does).
+  add_compile_definitions(PUPPETRY_SANITIZE=1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -15,8 +15,12 @@ CXX_CLANG="${CXX_CLANG:-$(command -v clang++ || command -v clang++-14)}"
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX_CLANG" \
   -DPUPPETRY_BUILD_FUZZERS=ON -DPUPPETRY_BUILD_TESTS=OFF -DPUPPETRY_BUILD_EXAMPLES=OFF \
   -DPUPPETRY_BUILD_BENCHMARKS=OFF -DPUPPETRY_INSTALL=OFF >/dev/null
-cmake --build "$BUILD" --target fuzzers -j "$JOBS"
 targets=("$@")
+if [ ${#targets[@]} -gt 0 ]; then  # only the named targets
+  cmake --build "$BUILD" $(printf -- '--target fuzz_%s ' "${targets[@]}") -j "$JOBS"
+else
+  cmake --build "$BUILD" --target fuzzers -j "$JOBS"
+fi
 if [ ${#targets[@]} -eq 0 ]; then
   for exe in "$BUILD"/fuzz/fuzz_*; do targets+=("$(basename "$exe" | sed 's/^fuzz_//')"); done
 fi

@@ -22,6 +22,14 @@ function(puppetry_add_test)
     target_compile_options(${T_NAME} PRIVATE -Wall -Wextra)
   endif()
   catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: " PROPERTIES TIMEOUT 600)
+  set_property(GLOBAL APPEND PROPERTY PUPPETRY_TEST_TARGETS ${T_NAME})
 endfunction()
 
 puppetry_add_component_dirs()
+
+# `puppetry-tests` builds everything ctest runs (every test executable and the tools ctest tests
+# call, appended to PUPPETRY_TEST_TARGETS by the component directories) and nothing else: the
+# sanitizer trees (tests/sanitize) build it instead of all targets.
+get_property(_puppetry_test_targets GLOBAL PROPERTY PUPPETRY_TEST_TARGETS)
+add_custom_target(puppetry-tests)
+add_dependencies(puppetry-tests ${_puppetry_test_targets})

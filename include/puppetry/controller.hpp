@@ -30,6 +30,7 @@
 #include <puppetry/object_behaviour.hpp>
 #include <puppetry/retarget.hpp>
 #include <puppetry/tracker_frame.hpp>
+#include <puppetry/tracker_normaliser.hpp>
 
 #include <type_traits>
 #include <utility>
@@ -94,6 +95,19 @@ struct ControllerOptions {
   IntentionFilterOptions filter;   ///< hysteresis: confirm 0.2 s, dwell 0.4 s (enabled)
   bool recognise_calibrated = true;///< push the performer in calibrated character space
   int auto_calibrate_frames = 15;  ///< without calibrate(), the first frames (neutral stance) calibrate
+  /// Follow one body (on by default): a frame whose tracked centroid is not the followed body's
+  /// (BodyFollower::accept on the engine's clock, the sum of dt) is another person, or the
+  /// tracker re-registering the performer metres away: update() ignores it and returns the last
+  /// state (its dt is added to the next accepted frame). After `body.lost_after` seconds
+  /// without the followed body the next body is taken. Off: every frame drives the character
+  /// (with two people in view it alternates between them). Frames with no tracked joint pass.
+  bool follow_body = true;
+  BodyFollower::Config body = [] {
+    BodyFollower::Config c;
+    c.lost_after = 0.25;
+    c.origin_untracked = true;  // as RetargetOptions::origin_untracked (default on)
+    return c;
+  }();
 };
 
 /// What update() returns: the character for this frame.
@@ -134,6 +148,7 @@ class Controller {
         composer_(character, rig, opt.composer),
         action_(character, rig),
         filter_(opt.filter, one_shots(library_)),
+        body_(opt.body),
         skel_(character) {
     const int n = skel_.size();
     state_.pose = Pose::rest(skel_);
@@ -153,6 +168,13 @@ class Controller {
   const CharacterState& update(const TrackerFrame& f, double dt) {
     state_.events.clear();
     state_.time += dt;
+    if (opt_.follow_body && !body_.accept(f, state_.time)) {
+      skipped_dt_ += dt;  // another body: this frame does not drive the character
+      ++ignored_frames_;
+      return state_;
+    }
+    dt += skipped_dt_;
+    skipped_dt_ = 0.0;
     action_.E = &environment_;  // (re)pointed here so a moved Controller stays valid
     action_.B = &objects_;
     if (!calibrated_ && !auto_calibrate(f)) {
@@ -231,6 +253,9 @@ class Controller {
   const MotionLibrary& library() const { return library_; }
   const Skeleton& skeleton() const { return skel_; }
   const CharacterState& state() const { return state_; }
+  /// Frames update() ignored as another body (ControllerOptions::follow_body), and the follower.
+  long ignored_frames() const { return ignored_frames_; }
+  BodyFollower& body_follower() { return body_; }
 
  private:
   static std::uint64_t one_shots(const MotionLibrary& lib) {
@@ -278,6 +303,7 @@ class Controller {
   Composer composer_;
   ActionController action_;
   IntentionFilter filter_;
+  BodyFollower body_;
   Skeleton skel_;
   Environment environment_;
   ObjectBehaviours objects_;
@@ -286,6 +312,8 @@ class Controller {
   std::vector<TrackerFrame> calib_frames_;
   Eigen::Vector3d dm_anchor_ = Eigen::Vector3d::Zero();
   double dm_yaw_ = 0.0;
+  double skipped_dt_ = 0.0;  // dt of ignored frames, added to the next accepted one
+  long ignored_frames_ = 0;
   Mode mode_ = Mode::DM;
   Foot foot_ = Foot::Auto;
   bool calibrated_ = false, first_ = true;

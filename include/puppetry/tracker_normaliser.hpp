@@ -150,12 +150,14 @@ class TrackerResampler {
   int gaps_ = 0, dropped_ = 0;
 };
 
-/// Centroid of a frame's tracked joints (NaN when none is tracked).
-inline Eigen::Vector3d tracked_centroid(const TrackerFrame& f) {
+/// Centroid of a frame's tracked joints (NaN when none is tracked). With `origin_untracked`, a
+/// joint exactly at (0,0,0) counts as untracked (a Kinect's "not tracked" in files without
+/// confidences; RetargetOptions::origin_untracked).
+inline Eigen::Vector3d tracked_centroid(const TrackerFrame& f, bool origin_untracked = false) {
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
   int n = 0;
   for (int j = 0; j < f.joint_count; ++j)
-    if (f.tracked(j)) {
+    if (f.tracked(j) && !(origin_untracked && f.position[j].isZero(0.0))) {
       s += f.position[j];
       ++n;
     }
@@ -170,25 +172,46 @@ inline Eigen::Vector3d tracked_centroid(const TrackerFrame& f) {
 /// chosen more than `lost_after` seconds before, it takes the most completely tracked candidate,
 /// ties to the one nearest the sensor's axis (smallest |x|: in the world convention the sensor
 /// looks along -Z from the origin).
+///
+/// accept() is the same rule for a stream that interleaves the bodies frame by frame without
+/// ids (what a Controller sees: ControllerOptions::follow_body): one candidate at a time, on
+/// the caller's clock.
 class BodyFollower {
  public:
   struct Config {
     double lost_after = 1.0;  ///< s without the followed body before another one is taken
     double max_jump = 0.3;    ///< m a centroid may move between instants regardless of time
     double max_speed = 4.0;   ///< m/s a centroid may move on top of max_jump
+    bool origin_untracked = false;  ///< joints exactly at (0,0,0) do not count (tracked_centroid)
   };
   BodyFollower() : BodyFollower(Config()) {}
   explicit BodyFollower(const Config& c) : cfg_(c) {}
+  const Config& config() const { return cfg_; }
 
+  /// Candidates of the instant candidates[0].time; the followed one's index, or -1.
   int choose(const TrackerFrame* candidates, int count) {
     if (count <= 0) return -1;
-    const double t = candidates[0].time;
+    return choose_at(candidates, count, candidates[0].time);
+  }
+
+  /// One frame at time `t` (seconds on the caller's clock, non-decreasing): true when it is the
+  /// followed body (or, none being followed, it is taken), false when it is another body. A
+  /// frame with no tracked joint carries no body: it is accepted and changes nothing (after
+  /// `lost_after` of those the next body is taken wherever it is).
+  bool accept(const TrackerFrame& f, double t) {
+    if (!tracked_centroid(f, cfg_.origin_untracked).allFinite()) return true;
+    return choose_at(&f, 1, t) == 0;
+  }
+
+  /// Candidates seen at time `t`; the followed one's index, or -1.
+  int choose_at(const TrackerFrame* candidates, int count, double t) {
+    if (count <= 0) return -1;
     const double dt = t - last_time_;
     const bool lost = !have_ || !(dt <= cfg_.lost_after);
     int best = -1;
     double best_score = std::numeric_limits<double>::infinity();
     for (int k = 0; k < count; ++k) {
-      const Eigen::Vector3d c = tracked_centroid(candidates[k]);
+      const Eigen::Vector3d c = tracked_centroid(candidates[k], cfg_.origin_untracked);
       if (!c.allFinite()) continue;
       double score;
       if (lost) {
@@ -205,7 +228,7 @@ class BodyFollower {
       }
     }
     if (best < 0) return -1;
-    last_ = tracked_centroid(candidates[best]);
+    last_ = tracked_centroid(candidates[best], cfg_.origin_untracked);
     last_time_ = t;
     have_ = true;
     return best;

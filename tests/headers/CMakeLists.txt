@@ -2,6 +2,11 @@
 # translation unit per header under include/puppetry/, globbed at configure time (CONFIGURE_DEPENDS
 # also re-globs when a build starts), compiled as OBJECT libraries in the normal build.
 # Headers under include/puppetry/io/ link puppetry::json; headers named flann* link puppetry::flann.
+# Not in the sanitizer trees (PUPPETRY_SANITIZE / PUPPETRY_TSAN): these translation units run
+# nothing, so a sanitizer has nothing to check in them (40 of the tree's ~100 compilations).
+if(PUPPETRY_SANITIZE OR PUPPETRY_TSAN)
+  return()
+endif()
 file(GLOB_RECURSE _puppetry_headers CONFIGURE_DEPENDS RELATIVE ${PUPPETRY_SOURCE_DIR}/include
      ${PUPPETRY_SOURCE_DIR}/include/puppetry/*.hpp)
 list(SORT _puppetry_headers)

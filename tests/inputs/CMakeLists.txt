@@ -11,6 +11,7 @@ puppetry_add_test(NAME test_inputs SOURCES ${_inputs_sources} LIBS ${_inputs_lib
 # puppetry-openni-check error paths, without hardware: no sensor, a missing .oni, a file that is
 # not an .oni recording. (On a machine with a sensor attached, the first one is skipped.)
 if(TARGET puppetry-openni-check)
+  set_property(GLOBAL APPEND PROPERTY PUPPETRY_TEST_TARGETS puppetry-openni-check)
   set(_check $<TARGET_FILE:puppetry-openni-check>)
   set(_junk ${CMAKE_CURRENT_BINARY_DIR}/not_a_recording.oni)
   file(WRITE ${_junk} "not an OpenNI recording\n")
@@ -48,6 +49,7 @@ puppetry_add_test(NAME test_inputs_alloc SOURCES test_inputs_alloc.cpp)
 
 # puppetry-record on a real UTKinect file (skipped without the data): 30 Hz tracker15 recording.
 if(TARGET puppetry-record AND EXISTS ${PUPPETRY_DEFAULT_DATA}/kinect/utkinect_action3d/joints_s03_e01.txt)
+  set_property(GLOBAL APPEND PROPERTY PUPPETRY_TEST_TARGETS puppetry-record)
   set(_rec ${CMAKE_CURRENT_BINARY_DIR}/utkinect_s03.jsonl)
   add_test(NAME puppetry_record_utkinect
            COMMAND ${CMAKE_COMMAND}

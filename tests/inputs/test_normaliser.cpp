@@ -166,6 +166,46 @@ TEST_CASE("body follower stays with the nearest body", "[inputs][normaliser]") {
   CHECK(bf.choose(c, 2) == 1);  // the most completely tracked first
 }
 
+TEST_CASE("BodyFollower::accept follows one body in a stream that interleaves two without ids", "[inputs][normaliser]") {
+  // What a Controller sees (ControllerOptions::follow_body): the performer and a second person
+  // 1.8 m away alternate frame by frame at one instant; then the performer is lost (no frames of
+  // them), and after lost_after the other body is taken.
+  BodyFollower::Config cfg;
+  cfg.lost_after = 0.25;
+  cfg.origin_untracked = true;
+  BodyFollower bf(cfg);
+  auto body = [](double x) {
+    TrackerFrame f = linear_frame(0.0);
+    for (int j = 0; j < 15; ++j) f.position[j] = Eigen::Vector3d(x, 1.0 + 0.05 * j, -2.5);
+    return f;
+  };
+  int performer = 0, other = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double t = k / 30.0;
+    performer += bf.accept(body(0.01 * k), t);
+    other += bf.accept(body(1.8), t);
+  }
+  CHECK(performer == 60);
+  CHECK(other == 0);
+  // Joints exactly at the origin do not count (Kinect's "not tracked"): 4 of them do not move
+  // the centroid by 0.5 m, so the performer is still the performer.
+  TrackerFrame holes = body(0.6);
+  for (int j : {5, 7, 11, 13}) holes.position[j].setZero();
+  CHECK(bf.accept(holes, 2.0));
+  BodyFollower plain;  // without origin_untracked the holes pull the centroid away
+  CHECK(plain.accept(body(0.6), 0.0));
+  CHECK_FALSE(plain.accept(holes, 0.0));
+  // A frame with nothing tracked carries no body: accepted, and it changes nothing.
+  TrackerFrame none = body(0.6);
+  for (int j = 0; j < 15; ++j) none.confidence[j] = 0.0f;
+  CHECK(bf.accept(none, 2.05));
+  // Only the other body from now on: refused until lost_after has passed since the performer.
+  CHECK_FALSE(bf.accept(body(1.8), 2.1));
+  CHECK_FALSE(bf.accept(body(1.8), 2.2));
+  CHECK(bf.accept(body(1.8), 2.3));
+  CHECK_FALSE(bf.accept(body(0.6), 2.3));  // and now the performer is the other one
+}
+
 TEST_CASE("tilt correction from a floor plane levels a tilted sensor", "[inputs][normaliser]") {
   const double tilt = 10.0 * M_PI / 180.0;
   const Eigen::Matrix3d sensor = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix();

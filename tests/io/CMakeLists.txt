@@ -31,6 +31,7 @@ add_dependencies(test_io test_io_adapter_headers)
 # puppetry-inspect, run through ctest: good input (exit 0, expected lines) and bad input (exit 1,
 # the error with file:line), never a crash.
 if(TARGET puppetry-inspect)
+  set_property(GLOBAL APPEND PROPERTY PUPPETRY_TEST_TARGETS puppetry-inspect)
   set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_inspect.cmake)
   set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/malformed)
   set(_out ${CMAKE_CURRENT_BINARY_DIR}/inspect_out)

@@ -20,6 +20,7 @@
 
 #include <puppetry/intention.hpp>
 #include <puppetry/joint_map.hpp>
+#include <puppetry/skeleton_source.hpp>
 #include <puppetry/tracker_frame.hpp>
 
 #include <Eigen/Core>
@@ -172,8 +173,12 @@ struct RunTrace {
   double rate = 30.0;
   std::vector<std::vector<Eigen::Vector3d>> rel;  ///< joint positions minus the pose root, per tick
   std::vector<Mode> mode;                          ///< per tick
+  std::vector<int> motion;                         ///< per tick: the motion played (-1 none)
   std::vector<char> have;                          ///< tick got an update
+  std::vector<double> step;                        ///< per tick: max joint move (root-relative) since the previous update, m
+  std::vector<double> gap;                         ///< per tick: dt of its update, s
   long updates = 0, invalid = 0;                   ///< updates, updates with an invalid / non-finite result
+  long other_updates = 0, other_moved = 0;         ///< updates with a frame of another body, and those that moved the pose
   double max_extent = 0.0;                         ///< max |joint - root| over all updates, m
 };
 
@@ -186,10 +191,15 @@ RunTrace drive(Ctl& ctl, Source& src, double rate, int ticks) {
   r.rate = rate;
   r.rel.assign(static_cast<std::size_t>(ticks), {});
   r.mode.assign(static_cast<std::size_t>(ticks), Mode::DM);
+  r.motion.assign(static_cast<std::size_t>(ticks), -1);
   r.have.assign(static_cast<std::size_t>(ticks), 0);
+  r.step.assign(static_cast<std::size_t>(ticks), 0.0);
+  r.gap.assign(static_cast<std::size_t>(ticks), 0.0);
   TrackerFrame f;
   double last = 0.0;
   bool first = true;
+  std::vector<Eigen::Vector3d> rel, prev;
+  Eigen::Vector3d prev_root = Eigen::Vector3d::Zero();
   while (src.next(f)) {
     const double t = src.true_time();
     const double dt = first ? 1.0 / rate : std::max(0.0, t - last);
@@ -200,21 +210,35 @@ RunTrace drive(Ctl& ctl, Source& src, double rate, int ticks) {
     bool ok = st.pose.valid() && st.root_position.allFinite() && std::isfinite(st.root_yaw);
     for (const auto& p : st.positions) ok = ok && p.allFinite();
     if (!ok) ++r.invalid;
-    const long k = std::lround(t * rate);
-    if (k < 0 || k >= ticks) continue;
-    auto& rel = r.rel[static_cast<std::size_t>(k)];
-    rel.resize(st.positions.size());
     // In the root's heading frame: a character that faces another way after a mode change
     // (mode changes keep the character where it stands) still has the same pose.
     const Eigen::Vector3d fwd = st.pose.local.empty() ? Eigen::Vector3d::UnitZ() : st.pose.local[0] * Eigen::Vector3d::UnitZ();
     const double yaw = std::atan2(fwd.x(), fwd.z());
     const Eigen::Matrix3d unyaw = Eigen::AngleAxisd(-(std::isfinite(yaw) ? yaw : 0.0), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    rel.resize(st.positions.size());
+    double step = 0.0;
     for (std::size_t j = 0; j < st.positions.size(); ++j) {
       rel[j] = unyaw * (st.positions[j] - st.pose.root);
       if (ok) r.max_extent = std::max(r.max_extent, rel[j].norm());
+      if (prev.size() == rel.size()) step = std::max(step, (rel[j] - prev[j]).norm());
     }
-    r.mode[static_cast<std::size_t>(k)] = st.mode;
-    r.have[static_cast<std::size_t>(k)] = 1;
+    // the whole state, not only the root-relative pose, tells whether another body moved it
+    const bool moved = step > 0.0 || (prev.size() == rel.size() && st.pose.root != prev_root);
+    if (source_body(src) != 0) {
+      ++r.other_updates;
+      if (moved) ++r.other_moved;
+    }
+    prev_root = st.pose.root;
+    prev = rel;
+    const long k = std::lround(t * rate);
+    if (k < 0 || k >= ticks) continue;
+    const auto kk = static_cast<std::size_t>(k);
+    r.rel[kk] = rel;
+    r.step[kk] = std::max(r.step[kk], step);
+    r.gap[kk] = std::max(r.gap[kk], dt);
+    r.mode[kk] = st.mode;
+    r.motion[kk] = st.motion;
+    r.have[kk] = 1;
   }
   return r;
 }
@@ -227,19 +251,40 @@ inline double tick_error(const RunTrace& a, const RunTrace& b, std::size_t k) {
   return e;
 }
 
-/// Seconds after `from` until the faulted trace stays within `tol` metres of the clean one (and
-/// in the same mode) for `hold` seconds; +inf when it never does.
+/// Seconds after `from` until the faulted trace agrees with the clean one for `hold` seconds;
+/// +inf when it never does. A tick agrees when both runs are in the same mode and
+///   * MC (the character plays a clip): they play the same motion. The clip's phase is not
+///     compared: it is the player's own clock, which a fault may legitimately shift (after
+///     dropped frames the decision can pass through another motion and restart the clip), and
+///     nothing the performer does shows in it. Continuity is checked separately (max_step).
+///   * DM / HC (the performer drives all or part of the body): the pose (joint positions relative
+///     to the root, in the root's heading frame) is within `tol` metres of the clean run's.
 inline double recovery_time(const RunTrace& clean, const RunTrace& faulted, double from, double tol, double hold = 2.0) {
   const long k0 = std::lround(from * clean.rate), n = static_cast<long>(clean.rel.size());
   const long need = std::lround(hold * clean.rate);
   long run = 0;
   for (long k = k0; k < n; ++k) {
-    const bool good = tick_error(clean, faulted, static_cast<std::size_t>(k)) <= tol &&
-                      (!clean.have[k] || !faulted.have[k] || clean.mode[k] == faulted.mode[k]);
+    bool good = true;
+    if (clean.have[k] && faulted.have[k]) {
+      good = clean.mode[k] == faulted.mode[k];
+      if (good && clean.mode[k] == Mode::MC) good = clean.motion[k] == faulted.motion[k];
+      else if (good) good = tick_error(clean, faulted, static_cast<std::size_t>(k)) <= tol;
+    }
     run = good ? run + 1 : 0;
     if (run >= need) return static_cast<double>(k - need + 1 - k0) / clean.rate;
   }
   return std::numeric_limits<double>::infinity();
+}
+
+/// Largest per-update pose move (root-relative joints, m) of a trace over ticks [from, to),
+/// leaving out updates that come after a gap longer than `max_gap` s (the first frame after
+/// dropped frames: the engine drew nothing meanwhile, so the change is not a jump on screen).
+inline double max_step(const RunTrace& r, double from, double to, double max_gap = 0.1) {
+  double m = 0.0;
+  const long n = static_cast<long>(r.step.size());
+  for (long k = std::max(0L, std::lround(from * r.rate)); k < std::min(n, std::lround(to * r.rate)); ++k)
+    if (r.have[k] && r.gap[k] <= max_gap) m = std::max(m, r.step[k]);
+  return m;
 }
 
 }  // namespace reliability

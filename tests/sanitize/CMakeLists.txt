@@ -1,8 +1,9 @@
 # Sanitizers in the suite (issue 7). `make test` (CI's only command) runs these ctest tests, each
 # of which configures, builds and runs a separate tree below this build folder (run_tree.cmake):
-#   sanitize_asan_ubsan      the whole suite under AddressSanitizer + UndefinedBehaviorSanitizer
+#   sanitize_asan_ubsan      the suite (parser/input suites by default, everything with
+#                            PUPPETRY_TEST_SANITIZERS_FULL) under AddressSanitizer + UBSan
 #                            (-DPUPPETRY_SANITIZE=ON, -O1 -g), without the tests labelled `slow`
-#                            (long real-data evaluations) or `package` (install/consumer builds);
+#                            (none at present) or `package` (install/consumer builds);
 #                            it includes test_reliability, so the fuzz regression corpus and the
 #                            seed corpora are replayed through the fuzz entry points under ASan+UBSan
 #   sanitize_tsan_threads    test_threads (N controllers over one shared model) under
@@ -17,18 +18,24 @@ set(_common -DSOURCE=${PUPPETRY_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER} -DJOBS=2
 # In CI (`make test`) the ASan+UBSan tree builds and runs the parser and input suites
 # (test_core, test_io, test_inputs: every file format and dataset reader, the malformed-input
 # tables and the truncation/mutation sweep); -DPUPPETRY_TEST_SANITIZERS_FULL=ON runs the whole
-# suite (minus `slow` and `package`) instead — not yet run end to end within CI's time budget.
+# suite (minus `package`) instead — not yet timed end to end (docs/readme/70-reliability.md).
+# The full tree builds only `puppetry-tests` (the test executables and the tools ctest runs; no
+# other examples, no tests/headers compile checks) as a unity build (one translation unit per
+# test executable, batches of 8 sources: Catch2, Eigen and the headers are compiled once per
+# executable instead of once per source file).
 option(PUPPETRY_TEST_SANITIZERS_FULL "ASan+UBSan tree runs the whole suite, not only the parser/input suites" OFF)
 if(PUPPETRY_TEST_SANITIZERS_FULL)
-  set(_asan_targets "-DTARGETS=")
+  set(_asan_targets "-DTARGETS=puppetry-tests")
+  set(_asan_flags "-DFLAGS=-DPUPPETRY_SANITIZE=ON;-DCMAKE_UNITY_BUILD=ON")
   set(_asan_ctest "-DCTEST_ARGS=-LE;slow|package")
 else()
   set(_asan_targets "-DTARGETS=test_core;test_io;test_inputs")
+  set(_asan_flags "-DFLAGS=-DPUPPETRY_SANITIZE=ON")
   set(_asan_ctest "-DCTEST_ARGS=-R;^test_(core|io|inputs): ")
 endif()
 add_test(NAME sanitize_asan_ubsan
   COMMAND ${CMAKE_COMMAND} ${_common} -DTREE=${CMAKE_BINARY_DIR}/sanitize-asan
-          "-DFLAGS=-DPUPPETRY_SANITIZE=ON" "${_asan_targets}" "${_asan_ctest}" -P ${_run})
+          "${_asan_flags}" "${_asan_targets}" "${_asan_ctest}" -P ${_run})
 add_test(NAME sanitize_tsan_threads
   COMMAND ${CMAKE_COMMAND} ${_common} -DTREE=${CMAKE_BINARY_DIR}/sanitize-tsan
           "-DFLAGS=-DPUPPETRY_TSAN=ON;-DPUPPETRY_BUILD_EXAMPLES=OFF" -DTARGETS=test_threads
