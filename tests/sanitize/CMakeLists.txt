@@ -20,13 +20,13 @@ set(_common -DSOURCE=${PUPPETRY_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER} -DJOBS=2
 # tables and the truncation/mutation sweep); -DPUPPETRY_TEST_SANITIZERS_FULL=ON runs the whole
 # suite (minus `package`) instead — not yet timed end to end (docs/readme/70-reliability.md).
 # The full tree builds only `puppetry-tests` (the test executables and the tools ctest runs; no
-# other examples, no tests/headers compile checks) as a unity build (one translation unit per
-# test executable, batches of 8 sources: Catch2, Eigen and the headers are compiled once per
-# executable instead of once per source file).
+# other examples, no tests/headers compile checks: 59 of the 99 compilations of a full build).
+# (A unity build would cut it further but the test sources are not unity-clean yet: anonymous
+# helpers such as write_text repeat across files of one executable.)
 option(PUPPETRY_TEST_SANITIZERS_FULL "ASan+UBSan tree runs the whole suite, not only the parser/input suites" OFF)
 if(PUPPETRY_TEST_SANITIZERS_FULL)
   set(_asan_targets "-DTARGETS=puppetry-tests")
-  set(_asan_flags "-DFLAGS=-DPUPPETRY_SANITIZE=ON;-DCMAKE_UNITY_BUILD=ON")
+  set(_asan_flags "-DFLAGS=-DPUPPETRY_SANITIZE=ON")
   set(_asan_ctest "-DCTEST_ARGS=-LE;slow|package")
 else()
   set(_asan_targets "-DTARGETS=test_core;test_io;test_inputs")
