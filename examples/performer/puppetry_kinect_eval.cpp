@@ -22,7 +22,10 @@ const char* kUsage =
     "  --slack S              per-part threshold factor [1]\n"
     "  --off S                hysteresis: seconds back within threshold before the clip drives a part [0.5]\n"
     "  --on S                 hysteresis: seconds out of threshold before the performer drives a part [0.3]\n"
-    "  --window-ms MS --k N --dm-parts N   recogniser levers\n"
+    "  --window-ms MS --k N --dm-parts N --pca N --balance B   recogniser levers\n"
+    "  --root-weight W --vspeed-weight W --speed-weight W      feature block weights\n"
+    "  --travel-weight W      root travel block weight [48: performer_recogniser_config()]; 0 = off (RecogniserConfig{})\n"
+    "  --still-travel V       standing = still and the root travelling at most V m/s [0.15]; 0: no travel test\n"
     "  --per-subject          print every fold\n"
     "  --diag                 recognised motions and HC parts per category\n"
     "  --quiet\n";
@@ -80,6 +83,7 @@ int main(int argc, char** argv) {
     performer::KinectEvalOptions opt;
     std::string cmu = data_dir() + "/cmu/INDEX.tsv", mim = data_dir() + "/kinect/MIMICRY.tsv";
     bool per_subject = false, diag = false;
+    performer::MimicryOptions mo;
     for (int a = 1; a < argc; ++a) {
       const std::string o = argv[a];
       auto val = [&]() -> std::string {
@@ -104,7 +108,14 @@ int main(int argc, char** argv) {
       else if (o == "--on") opt.hysteresis.on = num(o, val());
       else if (o == "--window-ms") opt.config.window_ms = num(o, val());
       else if (o == "--k") opt.config.k = static_cast<int>(num(o, val()));
+      else if (o == "--pca") opt.config.pca_dims = static_cast<int>(num(o, val()));
+      else if (o == "--root-weight") opt.config.root_weight = num(o, val());
+      else if (o == "--vspeed-weight") opt.config.vspeed_weight = num(o, val());
+      else if (o == "--speed-weight") opt.config.speed_weight = num(o, val());
+      else if (o == "--travel-weight") opt.config.travel_weight = num(o, val());
+      else if (o == "--balance") opt.config.balance = num(o, val());
       else if (o == "--dm-parts") { opt.config.dm_out_parts = static_cast<int>(num(o, val())); opt.hysteresis.dm_parts = opt.config.dm_out_parts; }
+      else if (o == "--still-travel") mo.still_travel = num(o, val());
       else if (o == "--per-subject") per_subject = true;
       else if (o == "--diag") diag = true;
       else if (o == "--quiet") opt.progress = false;
@@ -113,7 +124,7 @@ int main(int argc, char** argv) {
     }
     opt.config.validate();
     const auto db = performer::load_cmu(cmu, opt.config, opt.progress);
-    const auto set = performer::load_mimicry(mim);
+    const auto set = performer::load_mimicry(mim, mo);
     const auto r = performer::evaluate_kinect(db, set, opt);
     std::printf("puppetry-kinect-eval: leave-one-subject-out over %zu Kinect subjects, window %.0f ms, %.1f s\n",
                 r.subjects.size(), opt.config.window_ms, r.seconds);

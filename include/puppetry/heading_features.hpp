@@ -19,10 +19,10 @@
 namespace puppetry {
 
 /// Feature blocks (one standardisation scale and one weight per block, DESIGN.md item 6).
-enum HeadingBlock : int { kBlockPosition = 0, kBlockVelocity, kBlockYawRate, kBlockVertical, kBlockVerticalSpeed, kBlockSpeed, kHeadingBlockCount };
+enum HeadingBlock : int { kBlockPosition = 0, kBlockVelocity, kBlockYawRate, kBlockVertical, kBlockVerticalSpeed, kBlockSpeed, kBlockTravel, kHeadingBlockCount };
 
 inline const char* heading_block_name(int b) {
-  static const char* const n[kHeadingBlockCount] = {"position", "velocity", "yaw_rate", "vertical_velocity", "vertical_speed", "speed"};
+  static const char* const n[kHeadingBlockCount] = {"position", "velocity", "yaw_rate", "vertical_velocity", "vertical_speed", "speed", "travel"};
   return (b >= 0 && b < kHeadingBlockCount) ? n[b] : "?";
 }
 
@@ -39,7 +39,11 @@ inline const char* heading_block_name(int b) {
 ///   [P]                  mean root vertical velocity, m/s              (block vertical_velocity)
 ///   [P]                  mean |root vertical velocity|, m/s            (block vertical_speed)
 ///   [P x 14 joints]      mean speed |v_j - v_root|, m/s (paper Eq. 2)  (block speed)
-/// No feature uses the root's horizontal translation: a performer mimics locomotion in place.
+///   [P]                  root travel speed: horizontal root displacement over the run / its
+///                        duration, less travel_dead_zone, m/s (>= 0)   (block travel)
+/// The travel block is the only feature of the root's horizontal translation. The default
+/// recogniser gives it weight 0 (RecogniserConfig::travel_weight): a performer mimicking
+/// locomotion in place does not travel, so on the CMU path it is switched off.
 /// compute() does not allocate.
 struct HeadingFeatures {
   using Scalar = double;
@@ -48,6 +52,10 @@ struct HeadingFeatures {
 
   int parts = 2;         ///< sub-windows averaged separately (1..8)
   double rate_hz = 30.0; ///< nominal tracker rate, used where timestamps do not increase
+  /// Travel below this speed (m/s) is drift, not locomotion: the travel block holds
+  /// max(0, travel - travel_dead_zone). 0.15 m/s is the drift a person standing is allowed by
+  /// still_frames() (performer_examples.hpp); real walks travel at 0.2 m/s and more.
+  double travel_dead_zone = 0.15;
 
   explicit HeadingFeatures(int parts_ = 2, double rate = 30.0) : parts(parts_), rate_hz(rate) {
     if (parts < 1 || parts > 8) throw Error("HeadingFeatures: parts " + std::to_string(parts) + " not in 1..8");
@@ -56,7 +64,7 @@ struct HeadingFeatures {
 
   static const char* name() { return "heading"; }
 
-  int dims() const { return parts * (2 * kJoints * 3 + 3 + kJoints); }
+  int dims() const { return parts * (2 * kJoints * 3 + 3 + kJoints + 1); }
 
   // --- FeatureSet concept (features.hpp): recogniser joint k = TrackerJoint k
   int dimension() const { return dims(); }
@@ -67,6 +75,7 @@ struct HeadingFeatures {
   int joint_of(int d) const {
     const int pj = parts * kJoints * 3;
     const int sp = 2 * pj + 3 * parts;  // first speed dim
+    if (d >= sp + parts * kJoints) return -1;  // travel
     if (d >= sp) return joint_of_slot((d - sp) % kJoints);
     if (d >= 2 * pj) return -1;
     return joint_of_slot((d % pj) % (kJoints * 3) / 3);
@@ -119,7 +128,8 @@ struct HeadingFeatures {
     if (d < 2 * pj + parts) return kBlockYawRate;
     if (d < 2 * pj + 2 * parts) return kBlockVertical;
     if (d < 2 * pj + 3 * parts) return kBlockVerticalSpeed;
-    return kBlockSpeed;
+    if (d < 2 * pj + 3 * parts + parts * kJoints) return kBlockSpeed;
+    return kBlockTravel;
   }
 
   /// Body part of feature dimension d (the root terms belong to the torso part).
@@ -158,6 +168,7 @@ struct HeadingFeatures {
     double* vert = yaw + parts;
     double* vspeed = vert + parts;
     double* speed = vspeed + parts;
+    double* travel = speed + parts * kJoints;
     const double nominal_dt = rate_hz > 0 ? 1.0 / rate_hz : 1.0 / 30.0;
 
     // positions: frames 0..n-1 in P runs
@@ -187,6 +198,7 @@ struct HeadingFeatures {
       int a, b;
       run(m, c, a, b);
       const double inv = 1.0 / (b - a);
+      double travel_dt = 0.0;
       for (int s = a; s < b; ++s) {
         const TrackerFrame& f0 = frame(s);
         const TrackerFrame& f1 = frame(s + 1);
@@ -207,9 +219,15 @@ struct HeadingFeatures {
           o[2] += inv * (sn * v.x() + cs * v.z());
         }
         yaw[c] += inv * wrap_angle(psi1 - psi0) / dt;
+        travel_dt += dt;
         vert[c] += inv * (r1.y() - r0.y()) / dt;
         vspeed[c] += inv * std::abs(r1.y() - r0.y()) / dt;
       }
+      // travel: net horizontal root displacement over the run (robust to tracker jitter,
+      // which a mean of per-frame speeds would accumulate)
+      const Eigen::Vector3d dr = frame(b).position[kRoot] - frame(a).position[kRoot];
+      travel[c] = travel_dt > 0 ? std::sqrt(dr.x() * dr.x() + dr.z() * dr.z()) / travel_dt : 0.0;
+      travel[c] = std::max(0.0, travel[c] - travel_dead_zone);
     }
   }
 

@@ -7,7 +7,8 @@
 //   prepare_frames()               raw frames of any tracker -> 15 TrackerJoints at a fixed rate,
 //                                  with the resampler's reset flags (gaps)
 //   still_frames()                 which frames are still (standing): every joint within
-//                                  max_deviation of its mean over the window around the frame
+//                                  max_deviation of its mean over the window around the frame,
+//                                  the root not travelling
 //   database_idle_proportions()    the database's mean idle pose, for calibrate()
 //   add_performer_frames()         a labelled stretch of prepared, calibrated frames as database
 //                                  clips (split at resets and unselected frames)
@@ -72,9 +73,14 @@ inline void apply_input(PreparedFrames& p, PerformerInput& input) {
 
 /// Still frames: frame k is still when, over the `window` frames centred on it (within one
 /// stretch), every one of the 15 joints is tracked and stays within `max_deviation` metres of its
-/// mean over those frames. The definition of "standing" used for UTKinect (see
-/// docs/readme/80-performer-space.md).
-inline std::vector<std::uint8_t> still_frames(const PreparedFrames& p, int window = 15, double max_deviation = 0.10) {
+/// mean over those frames, and the root (torso) does not travel: its horizontal displacement
+/// from the first to the last of those frames, over their duration, is at most `max_travel`
+/// m/s. The deviation test alone passes a slow walk (0.3 m/s moves a joint only +-7 cm about
+/// its mean over 0.5 s); real walks travel at 0.2-0.5 m/s and more, a person standing drifts
+/// far less (measured on UTKinect: docs/readme/80-performer-space.md). The definition of
+/// "standing" used for UTKinect. `max_travel` <= 0 or infinite: no travel test.
+inline std::vector<std::uint8_t> still_frames(const PreparedFrames& p, int window = 15, double max_deviation = 0.10,
+                                             double max_travel = 0.15) {
   const int n = static_cast<int>(p.size());
   std::vector<std::uint8_t> still(static_cast<std::size_t>(n), 0);
   std::vector<int> stretch(static_cast<std::size_t>(n), 0);
@@ -97,6 +103,13 @@ inline std::vector<std::uint8_t> still_frames(const PreparedFrames& p, int windo
       mean /= window;
       for (int t = a; t <= b && ok; ++t)
         if ((p.frames[static_cast<std::size_t>(t)].position[j] - mean).norm() > max_deviation) ok = false;
+    }
+    if (ok && max_travel > 0 && std::isfinite(max_travel)) {
+      const TrackerFrame& fa = p.frames[static_cast<std::size_t>(a)];
+      const TrackerFrame& fb = p.frames[static_cast<std::size_t>(b)];
+      const Eigen::Vector3d d = fb.position[kTorso] - fa.position[kTorso];
+      const double dt = fb.time - fa.time;
+      if (dt > 0 && std::sqrt(d.x() * d.x() + d.z() * d.z()) > max_travel * dt) ok = false;
     }
     still[static_cast<std::size_t>(k)] = ok ? 1 : 0;
   }
@@ -159,6 +172,21 @@ std::vector<int> teach(MotionDatabase<Features>& db, const std::string& motion_n
   PreparedFrames p = prepare_frames(frames, map, db.rate);
   apply_input(p, input);
   return add_performer_frames(db, "teach:" + motion_name, subject, m, p);
+}
+
+/// The default recogniser's configuration for a training set that holds performer-space
+/// examples (tracker recordings of database motions, add_performer_frames / teach /
+/// add_mimicry_examples): RecogniserConfig{} with the root travel block on (travel_weight 48,
+/// HeadingFeatures::travel_dead_zone 0.15 m/s). Real walks travel at 0.2-0.5 m/s on the Kinect
+/// recordings, which their relative leg motion alone does not separate from standing or from
+/// jogging on the spot; mimicry on the spot (no travel) keeps matching its own examples. Measured
+/// with puppetry-kinect-eval (docs/readme/80-performer-space.md): UTKinect walks -> MC walk
+/// 51.4 -> 87.7 % together with the travel limit of still_frames(). The CMU path keeps
+/// RecogniserConfig{} (travel off).
+inline RecogniserConfig performer_recogniser_config() {
+  RecogniserConfig c;
+  c.travel_weight = 48.0;
+  return c;
 }
 
 /// Per-part thresholds from tracker windows (offline, after train_recogniser on a database that

@@ -32,6 +32,13 @@ struct RecogniserConfig {
   double root_weight = 10.0;   ///< weight of the yaw-rate and vertical-velocity blocks
   double vspeed_weight = 10.0; ///< weight of the vertical-speed block (mean |v_y| of the root)
   double speed_weight = 2.0;   ///< weight of the per-joint speed block (paper Eq. 2 magnitudes)
+  /// Weight of the root travel-speed block (HeadingFeatures kBlockTravel: the horizontal root
+  /// displacement over the window / its duration). 0 = off, the default: the CMU path and a
+  /// performer who only mimics locomotion in place do not use it (CMU walks travel at ~1.3 m/s,
+  /// mimicry on the spot does not travel). performer_recogniser_config() (performer_examples.hpp)
+  /// turns it on for training sets that hold tracker examples recorded the way the performer
+  /// moves (real walks travel, jogging on the spot does not): docs/readme/80-performer-space.md.
+  double travel_weight = 0.0;
   bool per_block_scale = true; ///< one standard deviation per feature block (else per dimension)
   int pca_dims = 16;           ///< PCA dimensions of the search space (<= 0: none)
   int k = 9;                   ///< neighbours voting
@@ -65,6 +72,7 @@ struct RecogniserConfig {
     if (dm_out_parts < 1 || dm_out_parts > kBodyPartCount + 1) throw Error("RecogniserConfig: dm_out_parts must be in 1..7");
     if (search_every < 1) throw Error("RecogniserConfig: search_every must be >= 1");
     if (!(root_weight >= 0) || !std::isfinite(root_weight)) throw Error("RecogniserConfig: root_weight must be >= 0");
+    if (!(travel_weight >= 0) || !std::isfinite(travel_weight)) throw Error("RecogniserConfig: travel_weight must be >= 0");
   }
 };
 
@@ -184,7 +192,7 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
   const int D = db.features.dims();
   std::vector<int> block_of(static_cast<std::size_t>(D));
   for (int d = 0; d < D; ++d) block_of[d] = db.features.block_of(d);
-  std::vector<double> w = {1.0, 1.0, cfg.root_weight, cfg.root_weight, cfg.vspeed_weight, cfg.speed_weight};
+  std::vector<double> w = {1.0, 1.0, cfg.root_weight, cfg.root_weight, cfg.vspeed_weight, cfg.speed_weight, cfg.travel_weight};
   M.space.fit(db.raw, cols, block_of, w, cfg.per_block_scale, cfg.pca_dims);
   const int n = static_cast<int>(cols.size());
   M.Z.resize(D, n);

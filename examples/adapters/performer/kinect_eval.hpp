@@ -32,7 +32,7 @@ inline std::vector<std::string> nine_motions() {
 
 /// Levers of the evaluation (each normalisation step can be switched off for the ablation).
 struct KinectEvalOptions {
-  RecogniserConfig config;
+  RecogniserConfig config = performer_recogniser_config();  ///< travel block on (RecogniserConfig::travel_weight)
   bool tilt = true;               ///< standing-calibration tilt correction
   bool proportions = false;       ///< standing pose -> database idle pose (measured: hurts once tracker examples are in training)
   bool stabilise_heading = true;  ///< heading filter

@@ -58,6 +58,7 @@ struct MimicryOptions {
   double max_gap = 0.5;         ///< resampler gap (s)
   int still_window = 15;        ///< still_frames window (frames at `rate`)
   double still_deviation = 0.10;///< still_frames max deviation (m)
+  double still_travel = 0.15;   ///< still_frames max root travel (m/s); <= 0: no travel test (the definition before issue 8's walk fix)
   double upright = 0.9;         ///< still frames must be this upright (see load_mimicry)
 };
 
@@ -102,7 +103,7 @@ inline MimicrySet load_mimicry(const std::string& tsv, const MimicryOptions& opt
         if (id >= r.first - 1e-6 && id <= r.last + 1e-6) { rec.row[k] = static_cast<int>(i); break; }
       }
     }
-    rec.still = still_frames(rec.frames, opt.still_window, opt.still_deviation);
+    rec.still = still_frames(rec.frames, opt.still_window, opt.still_deviation, opt.still_travel);
     rec.standing.assign(rec.frames.size(), 0);
     if (is_ut)
       for (std::size_t k = 0; k < rec.frames.size(); ++k) rec.standing[k] = rec.still[k] && rec.row[k] < 0;
