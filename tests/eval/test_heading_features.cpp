@@ -27,7 +27,7 @@ TrackerFrame walker(int k, double rate = 30.0, double yaw = 0.0, Eigen::Vector3d
   for (int j = 0; j < kTrackerJointCount; ++j) {
     const double s = std::sin(6.0 * f.time + j);
     Eigen::Vector3d p(rest[j][0], rest[j][1] + 0.02 * s, rest[j][2] + swing * s * (j % 2 ? 1 : -1));
-    p.z() += 1.2 * f.time;  // walking forward: root translation (must not matter)
+    p.z() += 1.2 * f.time;  // walking forward: root translation (only the travel block sees its speed)
     f.position[j] = R * p + offset;
     f.confidence[j] = 1.0f;
   }
@@ -46,7 +46,7 @@ void features_of(const HeadingFeatures& hf, const std::vector<TrackerFrame>& fra
 TEST_CASE("HeadingFeatures: layout follows the FeatureSet concept", "[eval][features]") {
   for (int parts = 1; parts <= 3; ++parts) {
     HeadingFeatures hf(parts);
-    CHECK(hf.dimension() == parts * (2 * 14 * 3 + 3 + 14));
+    CHECK(hf.dimension() == parts * (2 * 14 * 3 + 3 + 14 + 1));
     CHECK(hf.joint_count() == kTrackerJointCount);
     const FeatureLayout l = layout_of(hf);
     CHECK(l.dimension == hf.dims());
@@ -60,7 +60,9 @@ TEST_CASE("HeadingFeatures: layout follows the FeatureSet concept", "[eval][feat
         CHECK(hf.part_of(d) == body_part_of(hf.joint_of(d)));
       }
     }
-    CHECK(globals == 3 * parts);
+    CHECK(globals == 4 * parts);  // yaw rate, vertical velocity, vertical speed, travel
+    CHECK(hf.block_of(hf.dims() - 1) == kBlockTravel);
+    CHECK(hf.block_of(hf.dims() - parts - 1) == kBlockSpeed);
   }
   CHECK_THROWS_AS(HeadingFeatures(0), Error);
 }
@@ -99,6 +101,45 @@ TEST_CASE("HeadingFeatures: yaw rate sign (+ = turning left) and vertical veloci
   CHECK(fr[static_cast<std::size_t>(yaw)] == Approx(-0.8).epsilon(0.05));
   CHECK(fu[static_cast<std::size_t>(vert)] == Approx(0.5).margin(0.15));  // + the torso's own bob
   CHECK(std::abs(fl[static_cast<std::size_t>(vert)]) < 0.15);
+}
+
+TEST_CASE("HeadingFeatures: the travel block is the root's horizontal speed less the dead zone", "[eval][features]") {
+  HeadingFeatures hf(2);
+  std::vector<TrackerFrame> walk, still, drift, bob;
+  for (int k = 0; k < 15; ++k) {
+    walk.push_back(walker(k, 30.0, 0.7, Eigen::Vector3d::Zero(), 0.0, 0.0));  // 1.2 m/s forward, any heading
+    TrackerFrame s = walker(0, 30.0, 0.7);
+    s.time = k / 30.0;
+    still.push_back(s);
+    TrackerFrame d = s;  // drifting sideways at 0.1 m/s: below the 0.15 m/s dead zone
+    for (int j = 0; j < kTrackerJointCount; ++j) d.position[j].x() += 0.1 * d.time;
+    drift.push_back(d);
+    TrackerFrame b = s;  // vertical bob only: no travel
+    for (int j = 0; j < kTrackerJointCount; ++j) b.position[j].y() += 0.1 * std::sin(12.0 * b.time);
+    bob.push_back(b);
+  }
+  std::vector<double> fw, fs, fd, fb;
+  features_of(hf, walk, fw);
+  features_of(hf, still, fs);
+  features_of(hf, drift, fd);
+  features_of(hf, bob, fb);
+  int n = 0;
+  for (int d = 0; d < hf.dims(); ++d) {
+    if (hf.block_of(d) != kBlockTravel) continue;
+    ++n;
+    CHECK(hf.joint_of(d) == -1);
+    CHECK(hf.part_of(d) == kBodyTorso);
+    CHECK(fw[static_cast<std::size_t>(d)] == Approx(1.2 - 0.15).margin(1e-6));
+    CHECK(fs[static_cast<std::size_t>(d)] == 0.0);
+    CHECK(fd[static_cast<std::size_t>(d)] == 0.0);
+    CHECK(fb[static_cast<std::size_t>(d)] == 0.0);
+  }
+  CHECK(n == 2);
+  HeadingFeatures raw(1);
+  raw.travel_dead_zone = 0.0;
+  std::vector<double> fr;
+  features_of(raw, drift, fr);
+  CHECK(fr[static_cast<std::size_t>(raw.dims() - 1)] == Approx(0.1).margin(1e-6));
 }
 
 TEST_CASE("HeadingFeatures: an untracked joint gives NaN dims and leaves the mask", "[eval][features]") {

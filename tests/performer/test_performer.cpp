@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 using namespace puppetry;
@@ -145,6 +146,43 @@ TEST_CASE("PartHysteresis: a part turns performer-driven after `on` s and back a
   CHECK(h.update(dm, dt).mode == Mode::DM);
 }
 
+TEST_CASE("still_frames: a slow walk is not standing (the root travels)", "[performer]") {
+  // 3 s at 30 Hz: standing 1 s, walking slowly at 0.3 m/s for 1 s (every joint stays within
+  // +-7.5 cm of its mean over 0.5 s, so the deviation test alone calls it still), standing 1 s
+  PreparedFrames p;
+  double x = 0;
+  for (int k = 0; k < 90; ++k) {
+    const double t = k / 30.0;
+    if (k >= 30 && k < 60) x += 0.3 / 30.0;
+    TrackerFrame f = standing_frame(t);
+    for (int j = 0; j < kTrackerJointCount; ++j) f.position[j].z() -= x;
+    p.frames.push_back(f);
+    p.reset.push_back(k == 0 ? 1 : 0);
+    p.source_time.push_back(t);
+  }
+  const auto with = still_frames(p);                      // root travel <= 0.15 m/s
+  const auto without = still_frames(p, 15, 0.10, 0.0);    // deviation test only (the old definition)
+  CHECK(with[15] == 1);
+  CHECK(with[75] == 1);
+  CHECK(with[45] == 0);
+  CHECK(without[45] == 1);
+  int walking_still = 0;
+  for (int k = 37; k < 53; ++k) walking_still += with[static_cast<std::size_t>(k)];
+  CHECK(walking_still == 0);
+}
+
+TEST_CASE("performer_recogniser_config: the travel block on, the CMU default off", "[performer]") {
+  CHECK(RecogniserConfig{}.travel_weight == 0.0);
+  const RecogniserConfig c = performer_recogniser_config();
+  CHECK(c.travel_weight > 0.0);
+  CHECK_NOTHROW(c.validate());
+  RecogniserConfig bad;
+  bad.travel_weight = -1.0;
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("travel_weight"));
+  bad.travel_weight = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(bad.validate(), Error);
+}
+
 TEST_CASE("teach: frames of one motion become examples of it", "[performer]") {
   MotionDatabase<HeadingFeatures> db(performer::nine_motions(), HeadingFeatures(1));
   std::vector<TrackerFrame> frames;
@@ -195,13 +233,16 @@ TEST_CASE("Kinect: the stabiliser cuts heading and root-height jitter on UTKinec
   REQUIRE(n > 2000);
   INFO("heading jitter " << std::sqrt(yb / n) << " -> " << std::sqrt(ya / n) << " rad/s^2, root height jitter "
                          << std::sqrt(hb / n) << " -> " << std::sqrt(ha / n) << " m/s^2");
-  CHECK(std::sqrt(ya / n) < 0.4 * std::sqrt(yb / n));  // measured 1.83 -> 0.58
-  CHECK(std::sqrt(ha / n) < 0.4 * std::sqrt(hb / n));  // measured 0.35 -> 0.10
+  CHECK(std::sqrt(ya / n) < 0.4 * std::sqrt(yb / n));  // measured 1.73 -> 0.55 (1.83 -> 0.58 before the travel test of still_frames)
+  CHECK(std::sqrt(ha / n) < 0.4 * std::sqrt(hb / n));  // measured 0.26 -> 0.076 (0.35 -> 0.10 before)
 }
 
 // The issue's targets, leave one Kinect subject out (CMU + the other subjects' mimicry examples
-// in training), filtered by PartHysteresis. Figures as measured (docs/readme/80-performer-space.md);
-// where a target is not reached the assertion states what is reached.
+// in training, performer_recogniser_config(): the travel block on), filtered by PartHysteresis.
+// Figures as measured (docs/readme/80-performer-space.md, `puppetry-kinect-eval`); each floor a
+// little below the measured figure. "Standing" = still, upright, unlabelled and the root
+// travelling <= 0.15 m/s (still_frames; 2156 windows, 2318 under the definition without the travel
+// test).
 TEST_CASE("Kinect: leave-one-subject-out targets (jogging, walks, standing, arm waves)", "[performer][data]") {
   const auto dir = puppetry_test::kinect_dir();
   PUPPETRY_REQUIRE_DATA(dir, "Kinect recordings");
@@ -209,6 +250,7 @@ TEST_CASE("Kinect: leave-one-subject-out targets (jogging, walks, standing, arm 
   PUPPETRY_REQUIRE_DATA(cmu_dir, "CMU clips");
   performer::KinectEvalOptions opt;
   opt.progress = false;
+  REQUIRE(opt.config.travel_weight == performer_recogniser_config().travel_weight);
   const auto db = performer::load_cmu((cmu_dir / "INDEX.tsv").string(), opt.config);
   const auto set = performer::load_mimicry((dir / "MIMICRY.tsv").string());
   const auto r = performer::evaluate_kinect(db, set, opt);
@@ -218,13 +260,13 @@ TEST_CASE("Kinect: leave-one-subject-out targets (jogging, walks, standing, arm 
   INFO("jog " << s.jog_run[F].share() << " walk " << s.walk_walk[F].share() << " stand " << s.stand_idle[F].share()
               << " waves " << s.wave_arm[F].share() << " | DM/HC: stand " << s.stand_dmhc[F].share() << " walk "
               << s.walk_dmhc[F].share() << " jog " << s.jog_dmhc[F].share());
-  CHECK(s.jog_run[F].share() >= 0.80);     // target >= 80 % (measured 91.6 %)
-  CHECK(s.stand_idle[F].share() >= 0.90);  // target >= 90 % (measured 90.6 %)
-  CHECK(s.wave_arm[F].share() >= 0.80);    // target >= 80 % (measured 81.6 %)
-  CHECK(s.stand_dmhc[F].share() < 0.10);   // target < 10 % (measured 6.9 %)
-  CHECK(s.jog_dmhc[F].share() < 0.10);     // target < 10 % (measured 7.6 %)
-  // Not reached (gap reported in the README): walks -> MC walk target >= 80 %, measured 50.6 %;
-  // walking -> DM or HC target < 10 %, measured 22.1 %.
-  CHECK(s.walk_walk[F].share() >= 0.45);
-  CHECK(s.walk_dmhc[F].share() < 0.25);
+  CHECK(s.walk_walk[F].n == 891);
+  CHECK(s.stand_idle[F].n == 2156);
+  CHECK(s.jog_run[F].share() >= 0.89);     // target >= 80 % (measured 90.9 %)
+  CHECK(s.walk_walk[F].share() >= 0.86);   // target >= 80 % (measured 87.7 %; 51.4 % before the travel block)
+  CHECK(s.stand_idle[F].share() >= 0.90);  // target >= 90 % (measured 91.7 %)
+  CHECK(s.wave_arm[F].share() >= 0.80);    // target >= 80 % (measured 80.1 %: tight)
+  CHECK(s.stand_dmhc[F].share() < 0.08);   // target < 10 % (measured 7.0 %)
+  CHECK(s.walk_dmhc[F].share() < 0.08);    // target < 10 % (measured 6.2 %; 22.3 % before)
+  CHECK(s.jog_dmhc[F].share() < 0.09);     // target < 10 % (measured 7.5 %)
 }
