@@ -20,7 +20,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -286,6 +288,26 @@ inline std::vector<std::string> single_source_classes(const LoadedData& data, bo
   return out;
 }
 
+/// The model's part features (RecogniserModel::part_features, part_subwindows > 1) of frames
+/// frame(0..n) into out; empty when the model compares parts over the search features.
+template <class FrameAt>
+void part_raw_of(const RecogniserModel& m, FrameAt&& frame, int n, double rate, std::vector<double>& out) {
+  if (!m.separate_part_features()) {
+    out.clear();
+    return;
+  }
+  out.resize(static_cast<std::size_t>(m.part_features.dims()));
+  m.part_features.compute_range(frame, n, rate, out.data());
+}
+
+/// Part features of database window w (see part_raw_of).
+inline void part_raw_of_window(const RecogniserModel& m, const MotionDatabase<HeadingFeatures>& db, int w, std::vector<double>& out) {
+  const WindowInfo& wi = db.windows[static_cast<std::size_t>(w)];
+  const DatabaseClip& c = db.clips[static_cast<std::size_t>(wi.clip)];
+  part_raw_of(m, [&](int t) -> const TrackerFrame& { return c.frames[static_cast<std::size_t>(wi.first + t)]; }, wi.last - wi.first + 1,
+              db.rate, out);
+}
+
 /// Runs the evaluation. `prediction(fold, window)` hooks (tests) may be empty.
 inline Scores evaluate(LoadedData& data, const Options& opt) {
   auto& db = data.db;
@@ -330,8 +352,10 @@ inline Scores evaluate(LoadedData& data, const Options& opt) {
       auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, f.train, opt.config));
       auto run_all = [&](auto& rec) {
         Intention it;
+        std::vector<double> praw;
         for (std::size_t t = 0; t < f.test.size(); ++t) {
-          rec.recognise(db.raw.col(f.test[t]).data(), it);
+          part_raw_of_window(*model, db, f.test[t], praw);
+          rec.recognise(db.raw.col(f.test[t]).data(), praw.empty() ? nullptr : praw.data(), it);
           predicted[t] = it.motion;
           mode[t] = it.mode;
         }
@@ -425,7 +449,14 @@ struct HybridScores {
   long exactly_part = 0;   ///< ... and it is the only performer-driven part
   long dm = 0, mc = 0;
   long host_motion = 0;    ///< the recognised motion is still the host's
+  long host_hc_with_part = 0;  ///< HC with the part among windows whose motion is still the host's
+  /// Distinct hybrids: the replacement moved the part's features (standardised, the fold's
+  /// model) further from the host's own part than the host's part is from the nearest same-motion
+  /// window of another subject. The others are indistinguishable from a new performer doing the
+  /// host motion (the donor's limb moves like the host's), where MC is the right answer.
+  long distinct = 0, distinct_hc_with_part = 0;
   double hc_share() const { return windows ? double(hc_with_part) / windows : 0.0; }
+  double distinct_hc_share() const { return distinct ? double(distinct_hc_with_part) / distinct : 0.0; }
 };
 
 /// Replaces body part `part` of frames[first..last] of clip `host` by the same part of clip
@@ -510,13 +541,44 @@ inline HybridScores evaluate_hybrid(LoadedData& data, const RecogniserConfig& cf
       make_hybrid(db.clips[static_cast<std::size_t>(h.clip)], h.first, h.last, db.clips[static_cast<std::size_t>(d.clip)], d.first, part, frames);
       db.features.compute_range([&](int t) -> const TrackerFrame& { return frames[static_cast<std::size_t>(t)]; }, W, db.rate, raw.data());
       Intention it;
-      rec.recognise(raw.data(), it);
+      std::vector<double> praw;
+      part_raw_of(*model, [&](int t) -> const TrackerFrame& { return frames[static_cast<std::size_t>(t)]; }, W, db.rate, praw);
+      rec.recognise(raw.data(), praw.empty() ? nullptr : praw.data(), it);
+      // distinct hybrid? change of the part vs the host part's nearest same-motion window of another subject
+      bool distinct;
+      {
+        const int hw_i = hw[static_cast<std::size_t>(i * step)];
+        // always over the search features (standardised by the fold's model), whatever the part rule
+        std::vector<float> zh(raw.size()), zr(raw.size());
+        model->space.standardise(db.raw.col(hw_i).data(), zh.data());
+        model->space.standardise(raw.data(), zr.data());
+        std::vector<int> dims;
+        for (int dd = 0; dd < model->space.in_dims; ++dd)
+          if (model->features.part_of(dd) == part) dims.push_back(dd);
+        auto dist_to = [&](const float* a, const float* b) {
+          double t = 0;
+          for (int dd : dims) t += double(a[dd] - b[dd]) * (a[dd] - b[dd]);
+          return t;
+        };
+        const double change = dist_to(zh.data(), zr.data());
+        double genuine = std::numeric_limits<double>::infinity();
+        const int b = model->class_begin[static_cast<std::size_t>(h.label)], e = model->class_end[static_cast<std::size_t>(h.label)];
+        for (int j = b; j < e; ++j)
+          if (db.windows[static_cast<std::size_t>(model->db_window[static_cast<std::size_t>(j)])].subject != h.subject)
+            genuine = std::min(genuine, dist_to(zh.data(), model->Z.col(j).data()));
+        if (!std::isfinite(genuine))
+          for (int j = b; j < e; ++j) genuine = std::min(genuine, dist_to(zh.data(), model->Z.col(j).data()));
+        distinct = change > genuine;
+      }
       ++s.windows;
       if (it.mode == Mode::DM) ++s.dm;
       if (it.mode == Mode::MC) ++s.mc;
       if (it.motion == h.label) ++s.host_motion;
+      if (distinct) ++s.distinct;
       if (it.mode == Mode::HC && (it.user_parts & (1u << part))) {
         ++s.hc_with_part;
+        if (distinct) ++s.distinct_hc_with_part;
+        if (it.motion == h.label) ++s.host_hc_with_part;
         if (it.user_parts == BodyPartMask(1u << part)) ++s.exactly_part;
       }
     }

@@ -208,6 +208,10 @@ int main(int argc, char** argv) {
       else if (o == "--slack") { opt.config.slack = parse_double(o, val()); opt.paper_slack = opt.config.slack; }
       else if (o == "--dm-parts") opt.config.dm_out_parts = parse_int(o, val());
       else if (o == "--part-candidates") opt.config.part_candidates = parse_int(o, val());
+      else if (o == "--part-pool") opt.config.part_pool = parse_int(o, val());
+      else if (o == "--part-subwindows") opt.config.part_subwindows = parse_int(o, val());
+      else if (o == "--robust-vote") opt.config.robust_vote = true;
+      else if (o == "--no-robust-vote") opt.config.robust_vote = false;
       else if (o == "--per-dim-scale") opt.config.per_block_scale = false;
       else if (o == "--calibrate") {
         const std::string c = val();
@@ -281,15 +285,17 @@ int main(int argc, char** argv) {
     }
     if (hybrid > 0) {
       nlohmann::json arr = nlohmann::json::object();
-      if (!json) std::printf("hybrid windows (one body part replaced by another motion family's, trained without both clips), window %.0f ms\n%-10s %6s %10s %10s %6s %6s %10s\n",
-                             opt.config.window_ms, "part", "n", "HC+part", "only part", "DM", "MC", "host motion");
+      if (!json) std::printf("hybrid windows (one body part replaced by another motion family's, trained without both clips), window %.0f ms\n%-10s %6s %10s %10s %6s %6s %10s %14s %9s %17s\n",
+                             opt.config.window_ms, "part", "n", "HC+part", "only part", "DM", "MC", "host motion", "HC+part|host", "distinct", "HC+part|distinct");
       for (int p = 0; p < kBodyPartCount; ++p) {
         const auto h = eval::evaluate_hybrid(data, opt.config, p, hybrid);
         const double n = h.windows ? double(h.windows) : 1.0;
         if (json) arr[body_part_name(p)] = {{"windows", h.windows}, {"hc_with_part", h.hc_with_part / n}, {"only_part", h.exactly_part / n},
-                                            {"dm", h.dm / n}, {"mc", h.mc / n}, {"host_motion", h.host_motion / n}};
-        else std::printf("%-10s %6ld %10s %10s %6s %6s %10s\n", body_part_name(p), h.windows, pct(h.hc_with_part / n).c_str(),
-                         pct(h.exactly_part / n).c_str(), pct(h.dm / n).c_str(), pct(h.mc / n).c_str(), pct(h.host_motion / n).c_str());
+                                            {"dm", h.dm / n}, {"mc", h.mc / n}, {"host_motion", h.host_motion / n},
+                                            {"distinct", h.distinct}, {"distinct_hc_with_part", h.distinct_hc_share()}};
+        else std::printf("%-10s %6ld %10s %10s %6s %6s %10s %14s %9ld %17s\n", body_part_name(p), h.windows, pct(h.hc_with_part / n).c_str(),
+                         pct(h.exactly_part / n).c_str(), pct(h.dm / n).c_str(), pct(h.mc / n).c_str(), pct(h.host_motion / n).c_str(),
+                         pct(double(h.host_hc_with_part) / std::max(1L, h.host_motion)).c_str(), h.distinct, pct(h.distinct_hc_share()).c_str());
       }
       if (json) std::cout << arr.dump(2) << "\n";
       return 0;

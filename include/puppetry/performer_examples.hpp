@@ -181,10 +181,12 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
     const int c = M.clip[static_cast<std::size_t>(i)];
     return c >= 0 && c < static_cast<int>(performer_clip.size()) && performer_clip[static_cast<std::size_t>(c)];
   };
-  const int K = M.config.part_candidates;
+  const int K = M.pool_size();  // the runtime rule's candidates (RecogniserModel::part_distances_to)
   int done = 0;
   std::vector<float> cd(static_cast<std::size_t>(K));
   std::vector<int> ci(static_cast<std::size_t>(K));
+  std::vector<double> scratch(static_cast<std::size_t>(K * (kBodyPartCount + 2)));
+  double pdist[kBodyPartCount];
   for (int c = 0; c < M.motion_count(); ++c) {
     const int b = M.class_begin[static_cast<std::size_t>(c)], e = M.class_end[static_cast<std::size_t>(c)];
     std::vector<int> perf;
@@ -216,14 +218,8 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
         }
       }
       if (found == 0) continue;
-      for (int p = 0; p < kBodyPartCount; ++p) {
-        double best = std::numeric_limits<double>::infinity();
-        for (int q = 0; q < found; ++q) {
-          const double d = M.part_distance(p, M.Z.col(i).data(), ci[static_cast<std::size_t>(q)]);
-          best = std::min(best, M.config.local_scale ? d / M.local(p, ci[static_cast<std::size_t>(q)]) : d);
-        }
-        samples[static_cast<std::size_t>(p)].push_back(best);
-      }
+      M.part_distances_to(M.part_z(i), ci.data(), found, scratch.data(), M.config.local_scale, pdist);
+      for (int p = 0; p < kBodyPartCount; ++p) samples[static_cast<std::size_t>(p)].push_back(pdist[p]);
     }
     for (int p = 0; p < kBodyPartCount; ++p)
       if (!samples[static_cast<std::size_t>(p)].empty()) {

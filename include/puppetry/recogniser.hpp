@@ -53,6 +53,23 @@ struct RecogniserConfig {
   /// nearest windows of its motion from another subject), rather than one per motion and part.
   bool local_scale = false;
   int search_every = 1;        ///< search every n-th frame (1 = every frame); in between the last result holds
+  /// Per-part candidates chosen by the rest of the body (0 = off: every part is compared with the
+  /// motion's `part_candidates` nearest whole windows). When > 0, among the recognised motion's
+  /// `part_pool` nearest windows each body part is compared with the `part_candidates` nearest
+  /// over the *other* parts' dimensions: a performer-driven limb cannot choose its own
+  /// candidates, and the phase of the rest of the body decides which windows it has to match.
+  /// Calibration (train_recogniser, calibrate_performer_thresholds) uses the same rule.
+  int part_pool = 0;
+  /// Sub-windows of the features the body parts are compared over (1 = the search features).
+  /// With n > 1 each part is compared over HeadingFeatures(n) (its joints' mean positions,
+  /// velocities and speeds in n consecutive sub-windows, standardised like the search features,
+  /// no PCA), so a limb's phase within the window counts; the motion search keeps `parts`.
+  int part_subwindows = 1;
+  /// Motion vote robust to one performer-driven limb: when a limb of `hc_parts` is out of its
+  /// threshold, the motion is voted again by the k nearest windows over the dimensions without
+  /// that limb (RecogniserModel::Y_without), and that motion is kept when it leaves no more parts
+  /// out of threshold than the first vote.
+  bool robust_vote = false;
 
   void validate() const {
     if (!(window_ms > 0) || !std::isfinite(window_ms)) throw Error("RecogniserConfig: window_ms must be > 0");
@@ -65,6 +82,8 @@ struct RecogniserConfig {
     if (dm_out_parts < 1 || dm_out_parts > kBodyPartCount + 1) throw Error("RecogniserConfig: dm_out_parts must be in 1..7");
     if (search_every < 1) throw Error("RecogniserConfig: search_every must be >= 1");
     if (!(root_weight >= 0) || !std::isfinite(root_weight)) throw Error("RecogniserConfig: root_weight must be >= 0");
+    if (part_pool < 0 || part_pool > 256) throw Error("RecogniserConfig: part_pool must be in 0..256");
+    if (part_subwindows < 1 || part_subwindows > 8) throw Error("RecogniserConfig: part_subwindows must be in 1..8");
   }
 };
 
@@ -89,12 +108,77 @@ struct RecogniserModel {
   Eigen::MatrixXd local;                    ///< kBodyPartCount x n: each window's local part scale (local_scale)
   std::vector<std::vector<int>> part_dims;  ///< per body part, its dims in Z
   std::vector<std::string> clip_names;
+  /// robust_vote: per body part p, the training windows projected with p's dims zeroed
+  /// (out_dims x n), and their squared norms.
+  std::vector<Eigen::MatrixXf> Y_without;
+  std::vector<Eigen::VectorXf> ynorm_without;
+  /// part_subwindows > 1: the features the body parts are compared over, their standardisation
+  /// and the standardised training windows (dims x n). Else empty: parts use Z.
+  HeadingFeatures part_features{1};
+  FeatureSpace part_space;
+  Eigen::MatrixXf Zp;
 
   int size() const { return static_cast<int>(label.size()); }
-  /// Squared distance over body part p between standardised vector z and column i of Z.
+  /// True when the body parts are compared over their own features (part_subwindows > 1).
+  bool separate_part_features() const { return Zp.size() > 0; }
+  /// Standardised part features of training column i.
+  const float* part_z(int i) const { return separate_part_features() ? Zp.col(i).data() : Z.col(i).data(); }
+  /// Candidates the per-part distances are taken over: the motion's `pool_size()` nearest windows.
+  int pool_size() const { return std::max(config.part_candidates, config.part_pool); }
+
+  /// Per-part distances of standardised z to the candidate columns cand[0..n) (ascending
+  /// whole-window distance) by the configured rule into out[kBodyPartCount]: with part_pool = 0
+  /// the minimum over the first part_candidates; else, per part, the minimum over the
+  /// part_candidates candidates nearest over the other parts. `scratch` holds n * (kBodyPartCount
+  /// + 2) doubles. `scaled`: divide by each candidate's local scale (local_scale). No allocation.
+  void part_distances_to(const float* z, const int* cand, int n, double* scratch, bool scaled, double* out) const {
+    const int K = std::min(n, config.part_candidates);
+    if (config.part_pool <= 0 || n <= K) {
+      for (int p = 0; p < kBodyPartCount; ++p) {
+        double best = std::numeric_limits<double>::infinity();
+        for (int a = 0; a < K; ++a) {
+          const double d = part_distance(p, z, cand[a]);
+          best = std::min(best, scaled ? d / local(p, cand[a]) : d);
+        }
+        out[p] = best;
+      }
+      return;
+    }
+    double* pd = scratch;                              // n x kBodyPartCount
+    double* total = scratch + n * kBodyPartCount;      // n
+    double* sel = total + n;                           // K rest distances (selection)
+    for (int a = 0; a < n; ++a) {
+      double t = 0;
+      for (int p = 0; p < kBodyPartCount; ++p) t += (pd[a * kBodyPartCount + p] = part_distance(p, z, cand[a]));
+      total[a] = t;
+    }
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      // the K candidates nearest over the other parts; keep their part-p distances alongside
+      int found = 0;
+      double selv[64];
+      for (int a = 0; a < n; ++a) {
+        const double rest = total[a] - pd[a * kBodyPartCount + p];
+        const double v = scaled ? pd[a * kBodyPartCount + p] / local(p, cand[a]) : pd[a * kBodyPartCount + p];
+        if (found < K) {
+          int q = found++;
+          while (q > 0 && sel[q - 1] > rest) { sel[q] = sel[q - 1]; selv[q] = selv[q - 1]; --q; }
+          sel[q] = rest; selv[q] = v;
+        } else if (rest < sel[K - 1]) {
+          int q = K - 1;
+          while (q > 0 && sel[q - 1] > rest) { sel[q] = sel[q - 1]; selv[q] = selv[q - 1]; --q; }
+          sel[q] = rest; selv[q] = v;
+        }
+      }
+      double best = std::numeric_limits<double>::infinity();
+      for (int q = 0; q < found; ++q) best = std::min(best, selv[q]);
+      out[p] = best;
+    }
+  }
+  /// Squared distance over body part p between standardised part features z and column i
+  /// (of Zp with separate part features, else of Z).
   double part_distance(int p, const float* z, int i) const {
     double s = 0;
-    const float* col = Z.col(i).data();
+    const float* col = part_z(i);
     for (int d : part_dims[static_cast<std::size_t>(p)]) {
       const double t = double(z[d]) - col[d];
       s += t * t;
@@ -215,7 +299,27 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
     M.vote_weight[c] = nc > 0 ? std::pow(double(nmax) / nc, cfg.balance) : 0.0;
   }
   M.part_dims.assign(kBodyPartCount, {});
-  for (int d = 0; d < D; ++d) M.part_dims[static_cast<std::size_t>(db.features.part_of(d))].push_back(d);
+  if (cfg.part_subwindows > 1) {
+    // the part features of every training window, from the clips' frames
+    M.part_features = HeadingFeatures(cfg.part_subwindows, db.rate);
+    const int Dp = M.part_features.dims();
+    Eigen::MatrixXd rawp(Dp, n);
+    for (int i = 0; i < n; ++i) {
+      const WindowInfo& wi = db.windows[static_cast<std::size_t>(cols[i])];
+      const DatabaseClip& clip = db.clips[static_cast<std::size_t>(wi.clip)];
+      M.part_features.compute_range([&](int t) -> const TrackerFrame& { return clip.frames[static_cast<std::size_t>(wi.first + t)]; },
+                                    wi.last - wi.first + 1, db.rate, rawp.col(i).data());
+    }
+    std::vector<int> all(static_cast<std::size_t>(n)), pblock(static_cast<std::size_t>(Dp));
+    std::iota(all.begin(), all.end(), 0);
+    for (int d = 0; d < Dp; ++d) pblock[d] = M.part_features.block_of(d);
+    M.part_space.fit(rawp, all, pblock, w, cfg.per_block_scale, 0);
+    M.Zp.resize(Dp, n);
+    for (int i = 0; i < n; ++i) M.part_space.standardise(rawp.col(i).data(), M.Zp.col(i).data());
+    for (int d = 0; d < Dp; ++d) M.part_dims[static_cast<std::size_t>(M.part_features.part_of(d))].push_back(d);
+  } else {
+    for (int d = 0; d < D; ++d) M.part_dims[static_cast<std::size_t>(db.features.part_of(d))].push_back(d);
+  }
 
   // --- calibration of the per-part thresholds
   M.threshold = Eigen::MatrixXd::Constant(I, kBodyPartCount, std::numeric_limits<double>::infinity());
@@ -223,8 +327,11 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
   M.local = Eigen::MatrixXd::Ones(kBodyPartCount, n);
   const int stride = std::max(1, (n + cfg.max_calibration_windows - 1) / cfg.max_calibration_windows);
   Eigen::VectorXf dist;
-  std::vector<int> cand_i(static_cast<std::size_t>(cfg.part_candidates));
-  std::vector<float> cand_d(static_cast<std::size_t>(cfg.part_candidates));
+  const int pool = M.pool_size();
+  std::vector<int> cand_i(static_cast<std::size_t>(pool));
+  std::vector<float> cand_d(static_cast<std::size_t>(pool));
+  std::vector<double> scratch(static_cast<std::size_t>(pool * (kBodyPartCount + 2)));
+  double pdist[kBodyPartCount];
   for (int c = 0; c < I; ++c) {
     const int b = M.class_begin[c], e = M.class_end[c];
     if (e <= b) continue;
@@ -255,7 +362,7 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
       for (int j = 0; j < e - b; ++j) {
         const float v = dist[j];
         if (!std::isfinite(v)) continue;
-        if (found < cfg.part_candidates) {
+        if (found < pool) {
           int p = found++;
           while (p > 0 && cand_d[p - 1] > v) { cand_d[p] = cand_d[p - 1]; cand_i[p] = cand_i[p - 1]; --p; }
           cand_d[p] = v; cand_i[p] = b + j;
@@ -267,11 +374,10 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
       }
       if (found == 0) continue;
       cands[static_cast<std::size_t>(i - b)].assign(cand_i.begin(), cand_i.begin() + found);
+      M.part_distances_to(M.part_z(i), cand_i.data(), found, scratch.data(), false, pdist);
       for (int p = 0; p < kBodyPartCount; ++p) {
-        double best = std::numeric_limits<double>::infinity();
-        for (int a = 0; a < found; ++a) best = std::min(best, M.part_distance(p, M.Z.col(i).data(), cand_i[a]));
-        M.local(p, i) = best;
-        if (!cfg.local_scale && (i - b) % stride == 0) samples[p].push_back(best);
+        M.local(p, i) = pdist[p];
+        if (!cfg.local_scale && (i - b) % stride == 0) samples[p].push_back(pdist[p]);
       }
     }
     if (cfg.local_scale) {
@@ -287,11 +393,8 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
       for (int i = b; i < e; i += stride) {
         const auto& ci = cands[static_cast<std::size_t>(i - b)];
         if (ci.empty()) continue;
-        for (int p = 0; p < kBodyPartCount; ++p) {
-          double best = std::numeric_limits<double>::infinity();
-          for (int j : ci) best = std::min(best, M.part_distance(p, M.Z.col(i).data(), j) / M.local(p, j));
-          samples[p].push_back(best);
-        }
+        M.part_distances_to(M.part_z(i), ci.data(), static_cast<int>(ci.size()), scratch.data(), true, pdist);
+        for (int p = 0; p < kBodyPartCount; ++p) samples[p].push_back(pdist[p]);
       }
     }
     for (int p = 0; p < kBodyPartCount; ++p)
@@ -299,6 +402,20 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
         M.threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.percentile);
         M.dm_threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.dm_percentile);
       }
+  }
+  if (cfg.robust_vote) {
+    M.Y_without.assign(kBodyPartCount, Eigen::MatrixXf(M.space.out_dims, n));
+    M.ynorm_without.assign(kBodyPartCount, Eigen::VectorXf(n));
+    std::vector<float> zc(static_cast<std::size_t>(D));
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      for (int i = 0; i < n; ++i) {
+        std::copy(M.Z.col(i).data(), M.Z.col(i).data() + D, zc.begin());
+        for (int d = 0; d < D; ++d)
+          if (db.features.part_of(d) == p) zc[static_cast<std::size_t>(d)] = 0.0f;
+        M.space.project(zc.data(), M.Y_without[static_cast<std::size_t>(p)].col(i).data());
+      }
+      M.ynorm_without[static_cast<std::size_t>(p)] = M.Y_without[static_cast<std::size_t>(p)].colwise().squaredNorm().transpose();
+    }
   }
   // Motions without calibration samples borrow the loosest threshold of the others.
   for (int p = 0; p < kBodyPartCount; ++p) {
@@ -329,8 +446,15 @@ class Recogniser {
     raw_.resize(D);
     z_.resize(D);
     y_.resize(model_->space.out_dims);
-    idx_.resize(64);
-    dst_.resize(64);
+    const int cap = std::max(64, model_->pool_size());
+    idx_.resize(static_cast<std::size_t>(cap));
+    dst_.resize(static_cast<std::size_t>(cap));
+    scratch_.resize(static_cast<std::size_t>(cap * (kBodyPartCount + 2)));
+    zw_.resize(D);
+    rawp_.resize(static_cast<std::size_t>(model_->separate_part_features() ? model_->part_space.in_dims : 0));
+    zp_.resize(rawp_.size());
+    yw_.resize(model_->space.out_dims);
+    kdist_.resize(model_->size());
     votes_.resize(static_cast<std::size_t>(model_->motion_count()));
     last_good_.fill(Eigen::Vector3d::Zero());
     ever_good_.fill(false);
@@ -378,42 +502,76 @@ class Recogniser {
       return intention_;
     }
     model_->features.compute(window_, model_->rate, raw_.data());
-    recognise(raw_.data(), intention_);
+    if (model_->separate_part_features()) model_->part_features.compute(window_, model_->rate, rawp_.data());
+    recognise(raw_.data(), rawp_.data(), intention_);
     return intention_;
   }
 
-  /// Recognises one window's raw feature vector (HeadingFeatures layout). No allocation.
-  void recognise(const double* raw, Intention& out) {
+  /// Recognises one window's raw feature vector (HeadingFeatures layout). No allocation. With
+  /// separate part features (config.part_subwindows > 1) use the overload that takes them;
+  /// here the intention is then DM (the parts have nothing to be compared over).
+  void recognise(const double* raw, Intention& out) { recognise(raw, nullptr, out); }
+
+  /// Same, with the window's part features (model().part_features layout; ignored, and may be
+  /// null, when the model compares parts over the search features). No allocation.
+  void recognise(const double* raw, const double* part_raw, Intention& out) {
     const RecogniserModel& M = *model_;
     out = Intention{};
     for (int d = 0; d < M.space.in_dims; ++d)
       if (!std::isfinite(raw[d])) return;  // DM: nothing can be matched
+    if (M.separate_part_features()) {
+      if (!part_raw) return;
+      for (int d = 0; d < M.part_space.in_dims; ++d)
+        if (!std::isfinite(part_raw[d])) return;
+      M.part_space.standardise(part_raw, zp_.data());
+    }
     M.space.standardise(raw, z_.data());
     M.space.project(z_.data(), y_.data());
     const int k = std::min(M.config.k, 64);
     const int found = search_.knn(y_.data(), k, 0, M.size(), idx_.data(), dst_.data());
     if (found == 0) return;
-    std::fill(votes_.begin(), votes_.end(), 0.0);
-    for (int a = 0; a < found; ++a) votes_[static_cast<std::size_t>(M.label[idx_[a]])] += M.vote_weight[M.label[idx_[a]]];
-    int motion = 0;
-    for (int c = 1; c < M.motion_count(); ++c)
-      if (votes_[c] > votes_[motion] || (votes_[c] == votes_[motion] && first_of(c, found) < first_of(motion, found)))
-        motion = c;
+    int motion = vote(found);
     // per-part distances to the motion's nearest windows
-    const int kc = search_.knn(y_.data(), M.config.part_candidates, M.class_begin[motion], M.class_end[motion],
-                               idx_.data(), dst_.data());
+    int kc = parts_for(motion);
     if (kc == 0) return;
     BodyPartMask out_parts = 0;
     int out_count = 0;
-    for (int p = 0; p < kBodyPartCount; ++p) {
-      double best = std::numeric_limits<double>::infinity();
-      for (int a = 0; a < kc; ++a) {
-        const double d = M.part_distance(p, z_.data(), idx_[a]);
-        best = std::min(best, M.config.local_scale ? d / M.local(p, idx_[a]) : d);
+    classify_parts(motion, kc, out_parts, out_count);
+    if (M.config.robust_vote && !M.Y_without.empty()) {
+      // the limb furthest out of threshold, if any: vote again without it
+      int worst = -1;
+      double worst_ratio = 1.0;
+      for (int p = 0; p < kBodyPartCount; ++p)
+        if ((M.config.hc_parts & (1u << p)) && part_distance_[p] > worst_ratio * M.threshold(motion, p)) {
+          worst = p;
+          worst_ratio = part_distance_[p] / M.threshold(motion, p);
+        }
+      if (worst >= 0) {
+        const auto& Yw = M.Y_without[static_cast<std::size_t>(worst)];
+        std::copy(z_.begin(), z_.end(), zw_.begin());
+        for (int d = 0; d < M.space.in_dims; ++d)
+          if (M.features.part_of(d) == worst) zw_[static_cast<std::size_t>(d)] = 0.0f;
+        M.space.project(zw_.data(), yw_.data());
+        const int f2 = detail_knn(Yw, M.ynorm_without[static_cast<std::size_t>(worst)], yw_.data(), k, 0, M.size());
+        const int m2 = vote(f2);
+        if (m2 != motion) {
+          double saved[kBodyPartCount];
+          std::copy(part_distance_, part_distance_ + kBodyPartCount, saved);
+          const int kc2 = parts_for(m2);
+          BodyPartMask out2 = 0;
+          int count2 = 0;
+          if (kc2 > 0) classify_parts(m2, kc2, out2, count2);
+          if (kc2 > 0 && parts_in(out2) <= parts_in(out_parts)) {
+            motion = m2;
+            out_parts = out2;
+            out_count = count2;
+            kc = kc2;
+          } else {
+            std::copy(saved, saved + kBodyPartCount, part_distance_);
+            kc = parts_for(motion);  // restores idx_ / dst_ of the first vote's candidates
+          }
+        }
       }
-      part_distance_[p] = best;
-      if (best > M.threshold(motion, p)) out_parts |= BodyPartMask(1u << p);
-      if (best > M.dm_threshold(motion, p)) ++out_count;
     }
     out.motion = motion;
     out.clip = M.clip[idx_[0]];
@@ -452,6 +610,65 @@ class Recogniser {
     if (m->window_frames < 2) throw Error("Recogniser: model window of " + std::to_string(m->window_frames) + " frames");
     return m;
   }
+  static int parts_in(BodyPartMask m) {
+    int c = 0;
+    for (int p = 0; p < kBodyPartCount; ++p) c += (m >> p) & 1u;
+    return c;
+  }
+  /// Class-balanced vote over the `found` neighbours in idx_ (ties: the motion met first).
+  int vote(int found) {
+    const RecogniserModel& M = *model_;
+    std::fill(votes_.begin(), votes_.end(), 0.0);
+    for (int a = 0; a < found; ++a) votes_[static_cast<std::size_t>(M.label[idx_[a]])] += M.vote_weight[M.label[idx_[a]]];
+    int motion = 0;
+    for (int c = 1; c < M.motion_count(); ++c)
+      if (votes_[c] > votes_[motion] || (votes_[c] == votes_[motion] && first_of(c, found) < first_of(motion, found)))
+        motion = c;
+    return motion;
+  }
+  /// The motion's pool_size() nearest windows to y_ into idx_ / dst_; returns how many.
+  int parts_for(int motion) {
+    const RecogniserModel& M = *model_;
+    return search_.knn(y_.data(), M.pool_size(), M.class_begin[motion], M.class_end[motion], idx_.data(), dst_.data());
+  }
+  /// Per-part distances of z_ to the candidates in idx_ (after parts_for) into part_distance_,
+  /// and the parts beyond the HC / DM thresholds of `motion`.
+  void classify_parts(int motion, int kc, BodyPartMask& out_parts, int& out_count) {
+    const RecogniserModel& M = *model_;
+    M.part_distances_to(M.separate_part_features() ? zp_.data() : z_.data(), idx_.data(), kc, scratch_.data(), M.config.local_scale,
+                        part_distance_);
+    out_parts = 0;
+    out_count = 0;
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      if (part_distance_[p] > M.threshold(motion, p)) out_parts |= BodyPartMask(1u << p);
+      if (part_distance_[p] > M.dm_threshold(motion, p)) ++out_count;
+    }
+  }
+  /// Brute-force k nearest columns of Y in [begin, end) to q into idx_ / dst_.
+  int detail_knn(const Eigen::MatrixXf& Y, const Eigen::VectorXf& norms, const float* q, int k, int begin, int end) {
+    const int n = end - begin;
+    Eigen::Map<const Eigen::VectorXf> Q(q, Y.rows());
+    auto seg = kdist_.segment(begin, n);
+    seg.noalias() = Y.middleCols(begin, n).transpose() * Q;
+    const float qn = Q.squaredNorm();
+    int found = 0;
+    int* idx = idx_.data();
+    float* d = dst_.data();
+    for (int i = 0; i < n; ++i) {
+      float v = norms[begin + i] - 2.0f * seg[i] + qn;
+      if (v < 0) v = 0;
+      if (found < k) {
+        int p = found++;
+        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+        d[p] = v; idx[p] = begin + i;
+      } else if (v < d[k - 1]) {
+        int p = k - 1;
+        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+        d[p] = v; idx[p] = begin + i;
+      }
+    }
+    return found;
+  }
   int first_of(int c, int found) const {
     for (int a = 0; a < found; ++a)
       if (model_->label[idx_[a]] == c) return a;
@@ -468,6 +685,11 @@ class Recogniser {
   std::vector<float> z_, y_;
   std::vector<int> idx_;
   std::vector<float> dst_;
+  std::vector<double> scratch_;   // part_distances_to
+  std::vector<float> zw_, yw_;    // robust_vote: the window without one part
+  std::vector<double> rawp_;      // part features (part_subwindows > 1)
+  std::vector<float> zp_;
+  Eigen::VectorXf kdist_;         // robust_vote: distances to every column
   std::vector<double> votes_;
   double part_distance_[kBodyPartCount] = {};
   Intention intention_;
