@@ -106,7 +106,7 @@ struct RecogniserModel {
   Eigen::MatrixXd threshold;                ///< motions x kBodyPartCount (squared distance, or ratio with local_scale): HC
   Eigen::MatrixXd dm_threshold;             ///< the same at dm_percentile: parts beyond it count towards DM
   Eigen::MatrixXd local;                    ///< kBodyPartCount x n: each window's local part scale (local_scale)
-  std::vector<std::vector<int>> part_dims;  ///< per body part, its dims in Z
+  std::vector<std::vector<int>> part_dims;  ///< per body part, its dims in Z (in Zp's rows with separate part features)
   std::vector<std::string> clip_names;
   /// robust_vote: per body part p, the training windows projected with p's dims zeroed
   /// (out_dims x n), and their squared norms.
@@ -114,9 +114,20 @@ struct RecogniserModel {
   std::vector<Eigen::VectorXf> ynorm_without;
   /// part_subwindows > 1: the features the body parts are compared over, their standardisation
   /// and the standardised training windows (dims x n). Else empty: parts use Z.
+  /// Zp's rows are the standardised part features permuted so that each body part's dims are
+  /// contiguous: row r holds dim part_perm[r]; part p is rows [part_begin[p], part_begin[p + 1]).
   HeadingFeatures part_features{1};
   FeatureSpace part_space;
   Eigen::MatrixXf Zp;
+  std::vector<int> part_perm;
+  std::array<int, kBodyPartCount + 1> part_begin{};
+
+  /// Standardised, permuted part features of raw part features (part_features layout) into
+  /// out[part_space.in_dims]; `tmp` holds as many floats. No allocation.
+  void standardise_parts(const double* raw, float* tmp, float* out) const {
+    part_space.standardise(raw, tmp);
+    for (int r = 0; r < part_space.in_dims; ++r) out[r] = tmp[part_perm[static_cast<std::size_t>(r)]];
+  }
 
   int size() const { return static_cast<int>(label.size()); }
   /// True when the body parts are compared over their own features (part_subwindows > 1).
@@ -177,8 +188,12 @@ struct RecogniserModel {
   /// Squared distance over body part p between standardised part features z and column i
   /// (of Zp with separate part features, else of Z).
   double part_distance(int p, const float* z, int i) const {
-    double s = 0;
     const float* col = part_z(i);
+    if (separate_part_features()) {
+      const int b = part_begin[static_cast<std::size_t>(p)], len = part_begin[static_cast<std::size_t>(p) + 1] - b;
+      return static_cast<double>((Eigen::Map<const Eigen::VectorXf>(z + b, len) - Eigen::Map<const Eigen::VectorXf>(col + b, len)).squaredNorm());
+    }
+    double s = 0;
     for (int d : part_dims[static_cast<std::size_t>(p)]) {
       const double t = double(z[d]) - col[d];
       s += t * t;
@@ -314,9 +329,17 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
     std::iota(all.begin(), all.end(), 0);
     for (int d = 0; d < Dp; ++d) pblock[d] = M.part_features.block_of(d);
     M.part_space.fit(rawp, all, pblock, w, cfg.per_block_scale, 0);
+    M.part_perm.resize(static_cast<std::size_t>(Dp));
+    std::iota(M.part_perm.begin(), M.part_perm.end(), 0);
+    std::stable_sort(M.part_perm.begin(), M.part_perm.end(),
+                     [&](int a, int b) { return M.part_features.part_of(a) < M.part_features.part_of(b); });
+    for (int r = 0; r < Dp; ++r) M.part_dims[static_cast<std::size_t>(M.part_features.part_of(M.part_perm[static_cast<std::size_t>(r)]))].push_back(r);
+    M.part_begin[0] = 0;
+    for (int p = 0; p < kBodyPartCount; ++p)
+      M.part_begin[static_cast<std::size_t>(p) + 1] = M.part_begin[static_cast<std::size_t>(p)] + static_cast<int>(M.part_dims[static_cast<std::size_t>(p)].size());
     M.Zp.resize(Dp, n);
-    for (int i = 0; i < n; ++i) M.part_space.standardise(rawp.col(i).data(), M.Zp.col(i).data());
-    for (int d = 0; d < Dp; ++d) M.part_dims[static_cast<std::size_t>(M.part_features.part_of(d))].push_back(d);
+    std::vector<float> tmp(static_cast<std::size_t>(Dp));
+    for (int i = 0; i < n; ++i) M.standardise_parts(rawp.col(i).data(), tmp.data(), M.Zp.col(i).data());
   } else {
     for (int d = 0; d < D; ++d) M.part_dims[static_cast<std::size_t>(db.features.part_of(d))].push_back(d);
   }
@@ -453,6 +476,7 @@ class Recogniser {
     zw_.resize(D);
     rawp_.resize(static_cast<std::size_t>(model_->separate_part_features() ? model_->part_space.in_dims : 0));
     zp_.resize(rawp_.size());
+    zp_tmp_.resize(rawp_.size());
     yw_.resize(model_->space.out_dims);
     kdist_.resize(model_->size());
     votes_.resize(static_cast<std::size_t>(model_->motion_count()));
@@ -523,7 +547,7 @@ class Recogniser {
       if (!part_raw) return;
       for (int d = 0; d < M.part_space.in_dims; ++d)
         if (!std::isfinite(part_raw[d])) return;
-      M.part_space.standardise(part_raw, zp_.data());
+      M.standardise_parts(part_raw, zp_tmp_.data(), zp_.data());
     }
     M.space.standardise(raw, z_.data());
     M.space.project(z_.data(), y_.data());
@@ -688,7 +712,7 @@ class Recogniser {
   std::vector<double> scratch_;   // part_distances_to
   std::vector<float> zw_, yw_;    // robust_vote: the window without one part
   std::vector<double> rawp_;      // part features (part_subwindows > 1)
-  std::vector<float> zp_;
+  std::vector<float> zp_, zp_tmp_;
   Eigen::VectorXf kdist_;         // robust_vote: distances to every column
   std::vector<double> votes_;
   double part_distance_[kBodyPartCount] = {};

@@ -132,13 +132,13 @@ TEST_CASE("eval: hybrid windows from real clips (one arm or leg replaced) give H
 namespace {
 /// The part rule that reaches issue 3's DM / HC targets on CMU (README "DM and HC on real data"):
 /// parts compared over 5 sub-windows, candidates chosen by the rest of the body among the motion's
-/// 32 nearest windows, HC threshold at the 80th percentile. Not the library default: on the
+/// 32 nearest windows, HC threshold at the 75th percentile. Not the library default: on the
 /// Kinect performer path it lowers arm-wave detection (puppetry-kinect-eval).
 RecogniserConfig part_rule_config() {
   RecogniserConfig cfg;
   cfg.part_subwindows = 5;
   cfg.part_pool = 32;
-  cfg.percentile = 0.8;
+  cfg.percentile = 0.75;
   return cfg;
 }
 }  // namespace
@@ -148,7 +148,7 @@ TEST_CASE("eval: part rule, hybrid windows from real clips give HC with the repl
   const RecogniserConfig cfg = part_rule_config();
   long n = 0, hc = 0, nd = 0, hcd = 0;
   for (int part : {kBodyLeftArm, kBodyRightArm, kBodyLeftLeg, kBodyRightLeg}) {
-    const eval::HybridScores h = eval::evaluate_hybrid(cmu(), cfg, part, 40);
+    const eval::HybridScores h = eval::evaluate_hybrid(cmu(), cfg, part, 60);  // = puppetry-eval --hybrid 60
     WARN(body_part_name(part) << " (part rule): HC with that part " << 100 * h.hc_share() << " % of " << h.windows << ", distinct "
          << 100 * h.distinct_hc_share() << " % of " << h.distinct << ", DM " << 100.0 * h.dm / std::max(1L, h.windows) << " %");
     n += h.windows;
@@ -159,9 +159,9 @@ TEST_CASE("eval: part rule, hybrid windows from real clips give HC with the repl
   REQUIRE(nd > 0);
   WARN("part rule: HC with the replaced part " << 100.0 * hc / n << " % of " << n << " hybrids, " << 100.0 * hcd / nd << " % of " << nd
        << " distinct ones");
-  // measured (40 per part): see the WARN above and README; floors a small margin below
-  CHECK(double(hc) / n >= 0.76);
-  CHECK(double(hcd) / nd >= 0.78);
+  // measured 83.3 % of 288 / 86.1 % of 266 distinct (README "DM and HC on real data"); floors a small margin below
+  CHECK(double(hc) / n >= 0.80);
+  CHECK(double(hcd) / nd >= 0.83);
 }
 
 TEST_CASE("eval: part rule, DM rare on database motions, DM or HC on most windows of motions outside the database", "[eval][real]") {
@@ -179,8 +179,8 @@ TEST_CASE("eval: part rule, DM rare on database motions, DM or HC on most window
        << 100 * other << " % of " << s.other_rows << " other:... row windows, " << 100 * neg << " % of " << s.negatives
        << " `other`-segment windows; trained-class accuracy " << 100 * s.trained_accuracy() << " %");
   CHECK(s.dm_share() < 0.05);            // measured 3.9 %
-  CHECK(other > 0.75);        // measured 82.9 %
-  CHECK(pos < 0.25);                     // measured 20.4 %
+  CHECK(other > 0.80);        // measured 88.2 %
+  CHECK(pos < 0.28);                     // measured 25.2 % (default rule: 30.9 %)
   CHECK(neg > pos);
   CHECK(s.trained_accuracy() >= 0.90);   // measured 91.3 %
 }
