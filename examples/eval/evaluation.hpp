@@ -604,7 +604,7 @@ inline HybridScores evaluate_hybrid(LoadedData& data, const RecogniserConfig& cf
       db.features.compute_range([&](int t) -> const TrackerFrame& { return frames[static_cast<std::size_t>(t)]; }, W, db.rate, raw.data());
       Intention it;
       std::vector<double> praw;
-      part_raw_of(*model, [&](int t) -> const TrackerFrame& { return frames[static_cast<std::size_t>(t)]; }, W, db.rate, praw);
+      part_raw_of(*trained, [&](int t) -> const TrackerFrame& { return frames[static_cast<std::size_t>(t)]; }, W, db.rate, praw);
       rec.recognise(raw.data(), praw.empty() ? nullptr : praw.data(), it);
       // distinct hybrid? change of the part vs the host part's nearest same-motion window of another subject
       bool distinct;
@@ -612,11 +612,11 @@ inline HybridScores evaluate_hybrid(LoadedData& data, const RecogniserConfig& cf
         const int hw_i = hw[static_cast<std::size_t>(i * step)];
         // always over the search features (standardised by the fold's model), whatever the part rule
         std::vector<float> zh(raw.size()), zr(raw.size());
-        model->space.standardise(db.raw.col(hw_i).data(), zh.data());
-        model->space.standardise(raw.data(), zr.data());
+        trained->space.standardise(db.raw.col(hw_i).data(), zh.data());
+        trained->space.standardise(raw.data(), zr.data());
         std::vector<int> dims;
-        for (int dd = 0; dd < model->space.in_dims; ++dd)
-          if (model->features.part_of(dd) == part) dims.push_back(dd);
+        for (int dd = 0; dd < trained->space.in_dims; ++dd)
+          if (trained->features.part_of(dd) == part) dims.push_back(dd);
         auto dist_to = [&](const float* a, const float* b) {
           double t = 0;
           for (int dd : dims) t += double(a[dd] - b[dd]) * (a[dd] - b[dd]);
@@ -624,12 +624,12 @@ inline HybridScores evaluate_hybrid(LoadedData& data, const RecogniserConfig& cf
         };
         const double change = dist_to(zh.data(), zr.data());
         double genuine = std::numeric_limits<double>::infinity();
-        const int b = model->class_begin[static_cast<std::size_t>(h.label)], e = model->class_end[static_cast<std::size_t>(h.label)];
+        const int b = trained->class_begin[static_cast<std::size_t>(h.label)], e = trained->class_end[static_cast<std::size_t>(h.label)];
         for (int j = b; j < e; ++j)
-          if (db.windows[static_cast<std::size_t>(model->db_window[static_cast<std::size_t>(j)])].subject != h.subject)
-            genuine = std::min(genuine, dist_to(zh.data(), model->Z.col(j).data()));
+          if (db.windows[static_cast<std::size_t>(trained->db_window[static_cast<std::size_t>(j)])].subject != h.subject)
+            genuine = std::min(genuine, dist_to(zh.data(), trained->Z.col(j).data()));
         if (!std::isfinite(genuine))
-          for (int j = b; j < e; ++j) genuine = std::min(genuine, dist_to(zh.data(), model->Z.col(j).data()));
+          for (int j = b; j < e; ++j) genuine = std::min(genuine, dist_to(zh.data(), trained->Z.col(j).data()));
         distinct = change > genuine;
       }
       ++s.windows;
