@@ -21,7 +21,8 @@ function(puppetry_add_test)
   if(NOT MSVC)
     target_compile_options(${T_NAME} PRIVATE -Wall -Wextra)
   endif()
-  catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: " PROPERTIES TIMEOUT 600)
+  # -w NoTests: a registered name that matches no test case (a `;` in a name splits it) fails
+  catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: " EXTRA_ARGS -w NoTests PROPERTIES TIMEOUT 600)
   set_property(GLOBAL APPEND PROPERTY PUPPETRY_TEST_TARGETS ${T_NAME})
 endfunction()
 

@@ -47,7 +47,7 @@ TEST_CASE("intention filter: flicker is held, a lasting change is taken after co
   CHECK(f.current().user_parts == BodyPartMask(1u << kBodyRightArm));
 }
 
-TEST_CASE("intention filter: one-shots confirm fast; clip times pass through; disabled passes all",
+TEST_CASE("intention filter: one-shots confirm fast, clip times pass through, disabled passes all",
           "[controller][filter]") {
   const double dt = 1.0 / 30;
   IntentionFilter f(IntentionFilterOptions{}, std::uint64_t(1) << 4);

@@ -79,7 +79,7 @@ TEST_CASE("grab: walk to a box, reach, carry to a goal, release — events in or
   CHECK((o.position - box.position).norm() > 1.0);  // it was carried
 }
 
-TEST_CASE("object behaviours: two-handed hold releases when the hands move apart; B = false never grabs",
+TEST_CASE("object behaviours: two-handed hold releases when the hands move apart, B = false never grabs",
           "[controller][objects]") {
   ObjectBehaviours b;
   SceneObject o;

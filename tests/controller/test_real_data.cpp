@@ -75,7 +75,7 @@ Controller<ScriptedRecogniser> make(const Cmu& c, ScriptedRecogniser r) {
 
 }  // namespace
 
-TEST_CASE("real CMU: MC walk travels at the clip's measured speed within 10 %; walk right turns right",
+TEST_CASE("real CMU: MC walk travels at the clip's measured speed within 10 %, walk right turns right",
           "[controller][real]") {
   PUPPETRY_REQUIRE_DATA(puppetry_test::cmu_dir(), "CMU clips");
   const Cmu& c = cmu();

@@ -97,7 +97,7 @@ TEST_CASE("retargeting: character joints follow the performer's within 5 cm in t
   }
 }
 
-TEST_CASE("retargeting: untracked joints keep the previous rotation; mirroring swaps sides",
+TEST_CASE("retargeting: untracked joints keep the previous rotation, mirroring swaps sides",
           "[controller][retarget]") {
   const Skeleton character = synth::cmu_like(1.0);
   const Skeleton performer = synth::cmu_like(0.9);

@@ -250,7 +250,7 @@ TEST_CASE("eval: bad inputs are clear errors", "[eval][real]") {
   fs::remove_all(d);
 }
 
-TEST_CASE("eval: --mimicry adds performer-space examples to training only; the scored set is unchanged", "[eval][real][mimicry]") {
+TEST_CASE("eval: --mimicry adds performer-space examples to training only, the scored set is unchanged", "[eval][real][mimicry]") {
   PUPPETRY_REQUIRE_DATA(puppetry_test::cmu_dir(), "CMU clips");
   PUPPETRY_REQUIRE_DATA(puppetry_test::kinect_dir(), "Kinect recordings");
   const fs::path a = temp_dir("mimicry");

@@ -187,7 +187,7 @@ TEST_CASE("label_source_frames: the INDEX.tsv class / segment semantics", "[eval
   CHECK(label[0] == kLabelNone);
 }
 
-TEST_CASE("MotionDatabase: windows straddling two segments are not labelled; NaN frames are errors", "[eval][labels]") {
+TEST_CASE("MotionDatabase: windows straddling two segments are not labelled, NaN frames are errors", "[eval][labels]") {
   const std::vector<std::string> motions = {"idle", "walk_forward"};
   MotionDatabase<HeadingFeatures> db(motions, HeadingFeatures(1), 30.0);
   std::vector<TrackerFrame> frames;

@@ -79,7 +79,7 @@ TEST_CASE("Recogniser: database motions give MC with the right motion", "[eval][
   }
 }
 
-TEST_CASE("Recogniser: a pose unlike every motion gives DM; one arm elsewhere gives HC on that arm", "[eval][recogniser]") {
+TEST_CASE("Recogniser: a pose unlike every motion gives DM, one arm elsewhere gives HC on that arm", "[eval][recogniser]") {
   auto model = synthetic_model();
   Recogniser<> rec(model);
   // Crouched with both arms raised and shaking fast: unlike idle, walk and run everywhere.
@@ -151,7 +151,7 @@ TEST_CASE("Recogniser: NaN and untracked joints never give NaN or a crash", "[ev
   CHECK(out.mode == Mode::DM);
 }
 
-TEST_CASE("Recogniser: push() equals recognise() on the window's features; search_every holds", "[eval][recogniser]") {
+TEST_CASE("Recogniser: push() equals recognise() on the window's features, search_every holds", "[eval][recogniser]") {
   auto model = synthetic_model();
   Recogniser<> rec(model), offline(model);
   FeatureWindow w(rec.window_frames());

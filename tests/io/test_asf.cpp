@@ -218,7 +218,7 @@ TEST_CASE("ASF/AMC accept CRLF, tabs, comments and a byte-order mark", "[io][asf
     for (int j = 0; j < 4; ++j) CHECK(same_rotation(a.frames[f].local[j], b.frames[f].local[j]));
 }
 
-TEST_CASE("AMC: bone lines in any order; without :FULLY-SPECIFIED missing bones hold", "[io][asf]") {
+TEST_CASE("AMC: bone lines in any order, without :FULLY-SPECIFIED missing bones hold", "[io][asf]") {
   const asf::Asf a = asf_from(io_samples::kAsf);
   const Clip c = amc_from(a, "1\nb 30 40\na 90\nroot 1 2 3 0 0 0\n2\nroot 1 2 3 0 0 0\n");
   REQUIRE(c.frame_count() == 2);

@@ -209,7 +209,7 @@ TEST_CASE("BVH writer: angles stay continuous across frames", "[io][bvh]") {
   for (int f = 0; f < 40; ++f) CHECK(same_rotation(r.frames[f].local[1], c.frames[f].local[1], 1e-9));
 }
 
-TEST_CASE("BVH write to a file and read back; names are made BVH-safe", "[io][bvh]") {
+TEST_CASE("BVH write to a file and read back, names are made BVH-safe", "[io][bvh]") {
   Clip c = random_clip(3, 2, 7);
   c.skeleton.names[1] = "left arm";
   const auto dir = std::filesystem::temp_directory_path() / "puppetry_test_bvh";

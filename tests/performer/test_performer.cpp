@@ -47,7 +47,7 @@ double yaw_rate_rms(const std::vector<TrackerFrame>& frames) {
 
 }  // namespace
 
-TEST_CASE("calibrate: a 9 degree sensor tilt is found and levelled; proportions map the standing pose", "[performer]") {
+TEST_CASE("calibrate: a 9 degree sensor tilt is found and levelled, proportions map the standing pose", "[performer]") {
   const Eigen::Matrix3d tilt = Eigen::AngleAxisd(9.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
   std::vector<TrackerFrame> frames;
   std::mt19937 rng(3);

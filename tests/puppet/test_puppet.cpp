@@ -245,7 +245,7 @@ fs::path demo_file(const std::string& name) { return fs::path(PUPPETRY_SOURCE_DI
 std::string demo_db() { return "--database " + q(demo_file("INDEX.tsv")); }
 }  // namespace
 
-TEST_CASE("--teach writes a teach recording that reads back with its class and duration, and --examples uses it",
+TEST_CASE("puppet --teach writes a teach recording that reads back with its class and duration, and --examples uses it",
           "[puppet][teach]") {
   const fs::path dir = fresh_dir("teach");
   const fs::path log = dir / "log.txt";
@@ -306,7 +306,7 @@ TEST_CASE("--teach writes a teach recording that reads back with its class and d
   CHECK(slurp(log).find("teach recording of 'cartwheel', which is not a motion of the database") != std::string::npos);
 }
 
-TEST_CASE("--calibrate: a standing start gives sane tilt, floor and size; a moving start is a clear error", "[puppet][calibrate]") {
+TEST_CASE("puppet --calibrate: a standing start gives sane tilt, floor and size, a moving start is a clear error", "[puppet][calibrate]") {
   const fs::path dir = fresh_dir("calibrate");
   const fs::path log = dir / "log.txt";
   // performer.jsonl: standing for the first 4 s, world frame with the floor at y = 0, no tilt.
@@ -345,7 +345,7 @@ TEST_CASE("--calibrate: a standing start gives sane tilt, floor and size; a movi
   CHECK(slurp(log).find("--calibrate: SECONDS must be in [1, 30]") != std::string::npos);
 }
 
-TEST_CASE("--mimicry MIMICRY.tsv: bad rows are file:line errors", "[puppet][mimicry][errors]") {
+TEST_CASE("puppet --mimicry MIMICRY.tsv: bad rows are file:line errors", "[puppet][mimicry][errors]") {
   const fs::path dir = fresh_dir("mimicry-errors");
   const fs::path log = dir / "log.txt";
   const std::string header = "file\tformat\tsubject\tclass\tfirst\tlast\taction\tnote\n";
@@ -367,7 +367,7 @@ TEST_CASE("--mimicry MIMICRY.tsv: bad rows are file:line errors", "[puppet][mimi
   CHECK(slurp(log).find("format.tsv:2: unknown format 'kinect2'") != std::string::npos);
 }
 
-TEST_CASE("--mimicry MIMICRY.tsv on a held-out Kinect subject: jogging on the spot becomes run_forward", "[puppet][mimicry][kinect]") {
+TEST_CASE("puppet --mimicry MIMICRY.tsv on a held-out Kinect subject: jogging on the spot becomes run_forward", "[puppet][mimicry][kinect]") {
   const fs::path k = puppetry_test::kinect_dir(), cmu = puppetry_test::cmu_dir();
   PUPPETRY_REQUIRE_DATA(k, "Kinect recordings");
   PUPPETRY_REQUIRE_DATA(cmu, "CMU clips");

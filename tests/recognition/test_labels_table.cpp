@@ -166,7 +166,7 @@ TEST_CASE("CombinationTable: layout, O(1) index_of, size formula on random label
   CHECK(pdep_u32(0b1011u, 0b111100u) == 0b101100u);
 }
 
-TEST_CASE("Thresholds: means, max deviations, slack, pooled sigma; training windows are in threshold", "[recognition][thresholds]") {
+TEST_CASE("Thresholds: means, max deviations, slack, pooled sigma, training windows are in threshold", "[recognition][thresholds]") {
   std::mt19937 rng(99u);
   std::normal_distribution<float> g(0.0f, 1.0f);
   const int J = 4, I = 3;
