@@ -20,11 +20,12 @@ const char* kUsage =
     "            --no-standing-examples --no-performer-thresholds --no-hysteresis\n"
     "  --percentile Q         per-part threshold quantile on the tracker windows [0.99]\n"
     "  --slack S              per-part threshold factor [1]\n"
-    "  --off S                hysteresis: seconds back within threshold before the clip drives a part [0.5]\n"
+    "  --off S                hysteresis: seconds back within threshold before the clip drives a part [0.6]\n"
     "  --on S                 hysteresis: seconds out of threshold before the performer drives a part [0.3]\n"
     "  --window-ms MS --k N --dm-parts N --pca N --balance B   recogniser levers\n"
     "  --root-weight W --vspeed-weight W --speed-weight W      feature block weights\n"
-    "  --travel-weight W      root travel block weight [48: performer_recogniser_config()]; 0 = off (RecogniserConfig{})\n"
+    "  --part-subwindows N --part-pool N --part-percentile Q   the part rule (RecogniserConfig)\n"
+    "  --travel-weight W      root travel block weight [32: performer_recogniser_config()]; 0 = off (RecogniserConfig{})\n"
     "  --still-travel V       standing = still and the root travelling at most V m/s [0.15]; 0: no travel test\n"
     "  --per-subject          print every fold\n"
     "  --diag                 recognised motions and HC parts per category\n"
@@ -58,6 +59,11 @@ void print(const performer::KinectScores& s) {
   row("walking -> DM or HC", s.walk_dmhc, "< 10 %");
   row("jogging -> DM or HC", s.jog_dmhc, "< 10 %");
   row("other motions (bend, kick, clap, ...) -> DM/HC", s.other_dmhc, "(higher is better)");
+  std::printf("  per action of the motions outside the database (waves: active windows), DM or HC:\n");
+  for (const auto& [a, c] : s.other_by_action) {
+    const std::string name = "    " + a;
+    row(name.c_str(), c.data(), "");
+  }
 }
 void print_diag(const performer::KinectScores& s) {
   const char* cats[5] = {"jogging", "walks", "standing", "waves", "other"};
@@ -112,6 +118,9 @@ int main(int argc, char** argv) {
       else if (o == "--root-weight") opt.config.root_weight = num(o, val());
       else if (o == "--vspeed-weight") opt.config.vspeed_weight = num(o, val());
       else if (o == "--speed-weight") opt.config.speed_weight = num(o, val());
+      else if (o == "--part-subwindows") opt.config.part_subwindows = static_cast<int>(num(o, val()));
+      else if (o == "--part-pool") opt.config.part_pool = static_cast<int>(num(o, val()));
+      else if (o == "--part-percentile") opt.config.percentile = num(o, val());
       else if (o == "--travel-weight") opt.config.travel_weight = num(o, val());
       else if (o == "--balance") opt.config.balance = num(o, val());
       else if (o == "--dm-parts") { opt.config.dm_out_parts = static_cast<int>(num(o, val())); opt.hysteresis.dm_parts = opt.config.dm_out_parts; }

@@ -43,7 +43,10 @@ inline const char* heading_block_name(int b) {
 ///                        duration, less travel_dead_zone, m/s (>= 0)   (block travel)
 /// The travel block is the only feature of the root's horizontal translation. The default
 /// recogniser gives it weight 0 (RecogniserConfig::travel_weight): a performer mimicking
-/// locomotion in place does not travel, so on the CMU path it is switched off.
+/// locomotion in place does not travel, so on the CMU path it is switched off. Database mocap
+/// clips count as mimicked in place (DESIGN.md item 6: no feature of their root translation):
+/// MotionDatabase::build_windows zeroes their travel block (in_place_features()); only tracker
+/// examples (add_frames: recordings of how performers really move) keep it.
 /// compute() does not allocate.
 struct HeadingFeatures {
   using Scalar = double;
@@ -130,6 +133,11 @@ struct HeadingFeatures {
     if (d < 2 * pj + 3 * parts) return kBlockVerticalSpeed;
     if (d < 2 * pj + 3 * parts + parts * kJoints) return kBlockSpeed;
     return kBlockTravel;
+  }
+
+  /// The features of a database clip the performer mimics in place: the travel block zeroed.
+  void in_place_features(double* raw) const {
+    for (int d = dims() - parts; d < dims(); ++d) raw[d] = 0.0;  // the travel block is last
   }
 
   /// Body part of feature dimension d (the root terms belong to the torso part).

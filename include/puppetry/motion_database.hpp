@@ -18,6 +18,8 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace puppetry {
@@ -76,7 +78,19 @@ struct DatabaseClip {
   std::vector<TrackerFrame> frames;  ///< at MotionDatabase::rate
   std::vector<int> source_label;     ///< per source frame (see label_source_frames)
   std::vector<std::uint8_t> source_outside;
+  /// Mocap the performer mimics in place (add_clip): feature sets with in_place_features()
+  /// (HeadingFeatures: the root travel block) get it applied. Tracker examples (add_frames) keep
+  /// the root travel they were recorded with.
+  bool in_place = false;
 };
+
+namespace detail {
+template <class F, class = void>
+struct has_in_place_features : std::false_type {};
+template <class F>
+struct has_in_place_features<F, std::void_t<decltype(std::declval<const F&>().in_place_features(static_cast<double*>(nullptr)))>>
+    : std::true_type {};
+}  // namespace detail
 
 /// One window: tracker frames [first, last] of a clip.
 struct WindowInfo {
@@ -124,6 +138,7 @@ struct MotionDatabase {
     c.subject = subject;
     c.row_class = row_class;
     c.source_fps = clip.fps;
+    c.in_place = true;
     c.motion = row_class.rfind("other", 0) == 0 ? kLabelNone : motion_index(row_class);
     label_source_frames(motions, row_class, segments, clip.frame_count(), c.source_label, c.source_outside);
     const Clip r = std::abs(clip.fps - rate) < 1e-9 ? clip : clip.resampled(rate);
@@ -208,6 +223,8 @@ struct MotionDatabase {
       const DatabaseClip& c = clips[static_cast<std::size_t>(w.clip)];
       features.compute_range([&](int i) -> const TrackerFrame& { return c.frames[static_cast<std::size_t>(w.first + i)]; },
                              frames_per_window, rate, raw.col(static_cast<Eigen::Index>(wi)).data());
+      if constexpr (detail::has_in_place_features<Features>::value)
+        if (c.in_place) features.in_place_features(raw.col(static_cast<Eigen::Index>(wi)).data());
       if (!raw.col(static_cast<Eigen::Index>(wi)).allFinite())
         throw Error("clip '" + c.name + "' window ending at frame " + std::to_string(w.last + 1) + ": non-finite feature");
     }

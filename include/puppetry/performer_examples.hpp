@@ -176,16 +176,18 @@ std::vector<int> teach(MotionDatabase<Features>& db, const std::string& motion_n
 
 /// The default recogniser's configuration for a training set that holds performer-space
 /// examples (tracker recordings of database motions, add_performer_frames / teach /
-/// add_mimicry_examples): RecogniserConfig{} with the root travel block on (travel_weight 48,
+/// add_mimicry_examples): RecogniserConfig{} with the root travel block on (travel_weight 32,
 /// HeadingFeatures::travel_dead_zone 0.15 m/s). Real walks travel at 0.2-0.5 m/s on the Kinect
 /// recordings, which their relative leg motion alone does not separate from standing or from
-/// jogging on the spot; mimicry on the spot (no travel) keeps matching its own examples. Measured
-/// with puppetry-kinect-eval (docs/readme/80-performer-space.md): UTKinect walks -> MC walk
-/// 51.4 -> 87.7 % together with the travel limit of still_frames(). The CMU path keeps
-/// RecogniserConfig{} (travel off).
+/// jogging on the spot. Database mocap counts as mimicked in place (its travel block is zero,
+/// DatabaseClip::in_place), so a performer walking on the spot still matches the CMU walks and a
+/// performer really walking matches the tracker examples of real walks. Measured with
+/// puppetry-kinect-eval (docs/readme/80-performer-space.md): UTKinect walks -> MC walk
+/// 51.4 -> 87.3 % together with the travel limit of still_frames(); weight 32 chosen over
+/// 16-150 by that sweep. The CMU path keeps RecogniserConfig{} (travel off).
 inline RecogniserConfig performer_recogniser_config() {
   RecogniserConfig c;
-  c.travel_weight = 48.0;
+  c.travel_weight = 32.0;
   return c;
 }
 
@@ -263,7 +265,7 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
 struct PartHysteresisOptions {
   bool enabled = true;
   double on = 0.3;    ///< s a part must be out of threshold before it becomes performer-driven
-  double off = 0.5;   ///< s it must be back within threshold before the clip drives it again
+  double off = 0.6;   ///< s it must be back within threshold before the clip drives it again (0.5 -> 0.6: arm waves 79.3 -> 82.1 %, puppetry-kinect-eval --off)
   int dm_parts = 4;   ///< DM when at least this many parts are performer-driven (set it to RecogniserConfig::dm_out_parts)
 };
 

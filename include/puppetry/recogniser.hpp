@@ -332,6 +332,7 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
       const DatabaseClip& clip = db.clips[static_cast<std::size_t>(wi.clip)];
       M.part_features.compute_range([&](int t) -> const TrackerFrame& { return clip.frames[static_cast<std::size_t>(wi.first + t)]; },
                                     wi.last - wi.first + 1, db.rate, rawp.col(i).data());
+      if (clip.in_place) M.part_features.in_place_features(rawp.col(i).data());
     }
     std::vector<int> all(static_cast<std::size_t>(n)), pblock(static_cast<std::size_t>(Dp));
     std::iota(all.begin(), all.end(), 0);

@@ -57,6 +57,7 @@ void write_index(const fs::path& dir, const std::vector<std::string>& rows_of_cm
 
 TEST_CASE("eval: subject-LOO at 512 ms, default recogniser (target >= 90 % on trained classes)", "[eval][real]") {
   PUPPETRY_REQUIRE_DATA(puppetry_test::cmu_dir(), "CMU clips");
+  for (const auto& c : cmu().db.clips) CHECK(c.in_place);  // mocap: mimicked in place (no root travel feature)
   eval::Options opt;
   opt.protocol = eval::Protocol::SubjectLoo;
   opt.progress = false;

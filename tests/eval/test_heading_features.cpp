@@ -206,3 +206,31 @@ TEST_CASE("MotionDatabase: windows straddling two segments are not labelled, NaN
   bad.add_frames("bad_clip", "s1", 1, frames);
   CHECK_THROWS_WITH(bad.build_windows(8), Catch::Contains("bad_clip"));
 }
+
+TEST_CASE("MotionDatabase: mocap clips are mimicked in place (travel block zero), tracker examples keep their travel", "[eval][features]") {
+  const std::vector<std::string> motions = {"idle", "walk_forward"};
+  MotionDatabase<HeadingFeatures> db(motions, HeadingFeatures(2), 30.0);
+  std::vector<TrackerFrame> frames;
+  for (int k = 0; k < 30; ++k) frames.push_back(walker(k, 30.0, 0.7, Eigen::Vector3d::Zero(), 0.0, 0.0));  // 1.2 m/s forward
+  db.add_frames("tracker_walk", "s1", 1, frames);
+  db.add_frames("mocap_walk", "s2", 1, frames);
+  CHECK_FALSE(db.clips[0].in_place);  // add_frames: a tracker recording
+  db.clips[1].in_place = true;        // as add_clip marks every mocap clip
+  db.build_windows(15);
+  const int travel0 = db.features.dims() - db.features.parts;
+  for (std::size_t w = 0; w < db.windows.size(); ++w) {
+    const bool mocap = db.windows[w].clip == 1;
+    for (int d = 0; d < db.features.dims(); ++d) {
+      const double v = db.raw(d, static_cast<Eigen::Index>(w));
+      if (d >= travel0) {
+        CHECK(db.features.block_of(d) == kBlockTravel);
+        if (mocap) CHECK(v == 0.0);
+        else CHECK(v == Approx(1.2 - db.features.travel_dead_zone).margin(1e-6));
+      } else {
+        // every other feature is the same for both clips (same frames)
+        const int other = static_cast<int>(w) + (mocap ? -1 : 1) * static_cast<int>(db.windows.size() / 2);
+        CHECK(v == db.raw(d, other));
+      }
+    }
+  }
+}

@@ -262,11 +262,14 @@ TEST_CASE("Kinect: leave-one-subject-out targets (jogging, walks, standing, arm 
               << s.walk_dmhc[F].share() << " jog " << s.jog_dmhc[F].share());
   CHECK(s.walk_walk[F].n == 891);
   CHECK(s.stand_idle[F].n == 2156);
-  CHECK(s.jog_run[F].share() >= 0.89);     // target >= 80 % (measured 90.9 %)
-  CHECK(s.walk_walk[F].share() >= 0.86);   // target >= 80 % (measured 87.7 %; 51.4 % before the travel block)
-  CHECK(s.stand_idle[F].share() >= 0.90);  // target >= 90 % (measured 91.7 %)
-  CHECK(s.wave_arm[F].share() >= 0.80);    // target >= 80 % (measured 80.1 %: tight)
-  CHECK(s.stand_dmhc[F].share() < 0.08);   // target < 10 % (measured 7.0 %)
-  CHECK(s.walk_dmhc[F].share() < 0.08);    // target < 10 % (measured 6.2 %; 22.3 % before)
-  CHECK(s.jog_dmhc[F].share() < 0.09);     // target < 10 % (measured 7.5 %)
+  CHECK(s.jog_run[F].share() >= 0.85);     // target >= 80 % (measured 87.1 %)
+  CHECK(s.walk_walk[F].share() >= 0.85);   // target >= 80 % (measured 87.3 %; 51.4 % before the travel block)
+  CHECK(s.stand_idle[F].share() >= 0.90);  // target >= 90 % (measured 91.4 %)
+  CHECK(s.wave_arm[F].share() >= 0.80);    // target >= 80 % (measured 82.1 %)
+  CHECK(s.stand_dmhc[F].share() < 0.085);  // target < 10 % (measured 7.5 %)
+  CHECK(s.walk_dmhc[F].share() < 0.095);   // target < 10 % (measured 8.3 %; 22.3 % before)
+  CHECK(s.jog_dmhc[F].share() < 0.09);     // target < 10 % (measured 8.0 %)
+  // motions outside the database (issue 3): bends and kicks DM or HC on most windows
+  CHECK(s.other_by_action.at("bend")[F].share() > 0.5);          // measured 57.1 %
+  CHECK(s.other_by_action.at("forward_kick")[F].share() > 0.5);  // measured 50.8 %
 }

@@ -15,6 +15,7 @@
 #include <puppetry/performer_space.hpp>
 #include <puppetry/recogniser.hpp>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -42,7 +43,7 @@ struct KinectEvalOptions {
   bool performer_thresholds = true;  ///< per-part thresholds from the tracker windows
   double threshold_percentile = 0.99;
   double threshold_slack = 1.0;
-  PartHysteresisOptions hysteresis;  // on 0.3 s, off 0.5 s
+  PartHysteresisOptions hysteresis;  // on 0.3 s, off 0.6 s
   StabiliserOptions stabiliser;
   std::vector<std::string> only_subjects;  ///< hold out only these (tests); empty = all
   bool progress = true;
@@ -62,6 +63,9 @@ struct KinectScores {
   Count jog_dmhc[2], walk_dmhc[2], stand_dmhc[2];
   Count other_dmhc[2];  ///< other:... rows that are not waves (bend, kick, clap, sit, ...): DM or HC
   Count jog_all_run[2];  ///< every jogging window, active or not
+  /// other_dmhc per action of the MIMICRY row (bend, forward_kick, sitDown, ...), and the waves'
+  /// DM-or-HC share (any part, for comparison with the other actions) per wave action.
+  std::map<std::string, std::array<Count, 2>> other_by_action;
   /// Diagnostics (raw): recognised motion per category (jog, walk, standing, wave, other), last = DM;
   /// and how often each body part is performer-driven in HC.
   long motion_hist[5][10] = {};
@@ -81,6 +85,8 @@ struct KinectScores {
       jog_dmhc[f] += o.jog_dmhc[f]; walk_dmhc[f] += o.walk_dmhc[f]; stand_dmhc[f] += o.stand_dmhc[f];
       other_dmhc[f] += o.other_dmhc[f]; jog_all_run[f] += o.jog_all_run[f];
     }
+    for (const auto& [a, c] : o.other_by_action)
+      for (int f = 0; f < 2; ++f) other_by_action[a][static_cast<std::size_t>(f)] += c[static_cast<std::size_t>(f)];
     return *this;
   }
 };
@@ -238,8 +244,10 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
             if (!active) continue;
             const BodyPartMask arms = wave_arms[row0];
             sc.wave_arm[f].add(it.mode == Mode::DM || (it.mode == Mode::HC && (it.user_parts & arms) == arms));
+            sc.other_by_action[c.substr(6)][static_cast<std::size_t>(f)].add(dmhc);
           } else {
             sc.other_dmhc[f].add(dmhc);
+            if (c.rfind("other:", 0) == 0) sc.other_by_action[c.substr(6)][static_cast<std::size_t>(f)].add(dmhc);
           }
         }
       }
