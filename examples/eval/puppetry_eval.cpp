@@ -42,6 +42,8 @@ const char* kUsage =
     "  --max-folds N        evaluate an even spread of N folds only\n"
     "  default recogniser levers: --k N --pca N --root-weight W --parts P --balance B --percentile Q\n"
     "    --slack S --dm-parts N --part-candidates N --per-dim-scale --calibrate subject|clip|window\n"
+    "    part rule: --part-subwindows N [5] --part-pool N [32] (--percentile [0.75]) --robust-vote;\n"
+    "    --whole-window-parts: the first release's rule (1, 0, 0.90), as on the performer path\n"
     "  --stream             stream every clip through Recogniser::push + IntentionFilter (subject held out)\n"
     "  --no-filter          with --stream: IntentionFilter off\n"
     "  --hybrid N           hybrid-window experiment: N windows per body part with that part replaced\n"
@@ -223,6 +225,7 @@ int main(int argc, char** argv) {
       else if (o == "--part-pool") opt.config.part_pool = parse_int(o, val());
       else if (o == "--part-subwindows") opt.config.part_subwindows = parse_int(o, val());
       else if (o == "--robust-vote") opt.config.robust_vote = true;
+      else if (o == "--whole-window-parts") opt.config.whole_window_parts();
       else if (o == "--no-robust-vote") opt.config.robust_vote = false;
       else if (o == "--per-dim-scale") opt.config.per_block_scale = false;
       else if (o == "--calibrate") {

@@ -124,6 +124,7 @@ inline RetargetOptions puppet_retarget_options() {
 inline RecogniserConfig puppet_config(bool with_examples) {
   RecogniserConfig c;
   if (with_examples) {
+    c.whole_window_parts();  // as performer_recogniser_config(): tracker examples in training
     c.dm_out_parts = 3;
     c.speed_weight = 0.5;
   }

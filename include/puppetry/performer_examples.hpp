@@ -184,9 +184,11 @@ std::vector<int> teach(MotionDatabase<Features>& db, const std::string& motion_n
 /// performer really walking matches the tracker examples of real walks. Measured with
 /// puppetry-kinect-eval (docs/readme/80-performer-space.md): UTKinect walks -> MC walk
 /// 51.4 -> 87.3 % together with the travel limit of still_frames(); weight 32 chosen over
-/// 16-150 by that sweep. The CMU path keeps RecogniserConfig{} (travel off).
+/// 16-150 by that sweep. Parts are compared with whole windows (whole_window_parts()). The CMU
+/// path keeps RecogniserConfig{} (travel off, the sub-window part rule).
 inline RecogniserConfig performer_recogniser_config() {
   RecogniserConfig c;
+  c.whole_window_parts();  // the CMU part rule calls 48 % of the Kinect arm waves (82 % this way)
   c.travel_weight = 32.0;
   return c;
 }

@@ -44,7 +44,7 @@ struct RecogniserConfig {
   int k = 9;                   ///< neighbours voting
   double balance = 0.5;        ///< vote weight (n_max / n_class)^balance; 0 = plain majority
   int part_candidates = 8;     ///< nearest windows of the recognised motion the body parts are compared with
-  double percentile = 0.90;    ///< HC threshold = this quantile of calibration per-part distances
+  double percentile = 0.75;    ///< HC threshold = this quantile of calibration per-part distances (0.90 with the whole-window rule)
   double dm_percentile = 0.99; ///< DM threshold (a part counts towards DM beyond it), a looser quantile
   double slack = 1.0;          ///< thresholds multiplied by this
   /// Body parts HC may hand to the performer. Head and torso (the torso part holds the root's
@@ -66,17 +66,28 @@ struct RecogniserConfig {
   /// over the *other* parts' dimensions: a performer-driven limb cannot choose its own
   /// candidates, and the phase of the rest of the body decides which windows it has to match.
   /// Calibration (train_recogniser, calibrate_performer_thresholds) uses the same rule.
-  int part_pool = 0;
+  int part_pool = 32;
   /// Sub-windows of the features the body parts are compared over (1 = the search features).
   /// With n > 1 each part is compared over HeadingFeatures(n) (its joints' mean positions,
   /// velocities and speeds in n consecutive sub-windows, standardised like the search features,
   /// no PCA), so a limb's phase within the window counts; the motion search keeps `parts`.
-  int part_subwindows = 1;
+  int part_subwindows = 5;
   /// Motion vote robust to one performer-driven limb: when a limb of `hc_parts` is out of its
   /// threshold, the motion is voted again by the k nearest windows over the dimensions without
   /// that limb (RecogniserModel::Y_without), and that motion is kept when it leaves no more parts
   /// out of threshold than the first vote.
   bool robust_vote = false;
+
+  /// The part rule of the first release (parts compared over the search features with the
+  /// motion's nearest whole windows, HC at the 90th percentile): the measured best where the
+  /// training set holds tracker examples (performer_recogniser_config(), puppetry-puppet with
+  /// examples). On CMU the default part rule above is better in every measured figure.
+  RecogniserConfig& whole_window_parts() {
+    part_subwindows = 1;
+    part_pool = 0;
+    percentile = 0.90;
+    return *this;
+  }
 
   void validate() const {
     if (!(window_ms > 0) || !std::isfinite(window_ms)) throw Error("RecogniserConfig: window_ms must be > 0");

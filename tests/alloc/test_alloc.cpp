@@ -196,35 +196,39 @@ puppetry::TrackerFrame motion_frame(int motion, int k, double rate = 30.0) { ret
 
 }  // namespace
 
-TEST_CASE("alloc: default Recogniser::push allocates nothing after construction", "[alloc]") {
+TEST_CASE("alloc: default Recogniser::push allocates nothing after construction (both part rules)", "[alloc]") {
   using namespace puppetry;
-  RecogniserConfig cfg;
-  cfg.window_ms = 256.0;
-  const std::vector<std::string> motions = {"idle", "walk_forward", "run_forward"};
-  MotionDatabase<HeadingFeatures> db(motions, HeadingFeatures(cfg.parts), 30.0);
-  for (int i = 0; i < 3; ++i)
-    for (int s = 0; s < 2; ++s) {
-      std::vector<TrackerFrame> frames;
-      for (int k = 0; k < 120; ++k) frames.push_back(motion_frame(i, k + 17 * s));
-      db.add_frames("m" + std::to_string(i) + "_" + std::to_string(s), "s" + std::to_string(s), i, frames);
-    }
-  db.build_windows(FeatureWindow::frames_for(cfg.window_ms, 30.0));
-  std::vector<int> train(db.windows.size());
-  for (std::size_t w = 0; w < train.size(); ++w) train[w] = static_cast<int>(w);
-  auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, train, cfg));
-  Recogniser<BruteForceSearch> rec(model);
-  int k = 0;
-  for (; k < rec.window_frames() + 2; ++k) rec.push(motion_frame(1, k));  // fill + warm-up
-  int not_dm = 0;
-  const long long n = allocations_during([&] {
-    for (int e = 0; e < 300; ++e, ++k) {
-      TrackerFrame f = motion_frame((k / 100) % 3, k);
-      if (e % 50 == 7) f.confidence[kLeftHand] = 0.0f;  // an untracked joint holds its last position
-      not_dm += rec.push(f).mode != Mode::DM;
-    }
-  });
-  CHECK(n == 0);
-  CHECK(not_dm > 0);
+  for (bool whole_window : {false, true}) {
+    INFO((whole_window ? "whole-window part rule" : "default sub-window part rule"));
+    RecogniserConfig cfg;
+    if (whole_window) cfg.whole_window_parts();
+    cfg.window_ms = 256.0;
+    const std::vector<std::string> motions = {"idle", "walk_forward", "run_forward"};
+    MotionDatabase<HeadingFeatures> db(motions, HeadingFeatures(cfg.parts), 30.0);
+    for (int i = 0; i < 3; ++i)
+      for (int s = 0; s < 2; ++s) {
+        std::vector<TrackerFrame> frames;
+        for (int k = 0; k < 120; ++k) frames.push_back(motion_frame(i, k + 17 * s));
+        db.add_frames("m" + std::to_string(i) + "_" + std::to_string(s), "s" + std::to_string(s), i, frames);
+      }
+    db.build_windows(FeatureWindow::frames_for(cfg.window_ms, 30.0));
+    std::vector<int> train(db.windows.size());
+    for (std::size_t w = 0; w < train.size(); ++w) train[w] = static_cast<int>(w);
+    auto model = std::make_shared<const RecogniserModel>(train_recogniser(db, train, cfg));
+    Recogniser<BruteForceSearch> rec(model);
+    int k = 0;
+    for (; k < rec.window_frames() + 2; ++k) rec.push(motion_frame(1, k));  // fill + warm-up
+    int not_dm = 0;
+    const long long n = allocations_during([&] {
+      for (int e = 0; e < 300; ++e, ++k) {
+        TrackerFrame f = motion_frame((k / 100) % 3, k);
+        if (e % 50 == 7) f.confidence[kLeftHand] = 0.0f;  // an untracked joint holds its last position
+        not_dm += rec.push(f).mode != Mode::DM;
+      }
+    });
+    CHECK(n == 0);
+    CHECK(not_dm > 0);
+  }
 }
 #endif
 

@@ -116,9 +116,10 @@ TEST_CASE("eval: windows outside the database (other segments) get DM or HC more
   CHECK(neg > pos);
 }
 
-TEST_CASE("eval: hybrid windows from real clips (one arm or leg replaced) give HC with that part", "[eval][real]") {
+TEST_CASE("eval: hybrid windows from real clips, whole-window part rule (the first release's, performer path's)", "[eval][real]") {
   PUPPETRY_REQUIRE_DATA(puppetry_test::cmu_dir(), "CMU clips");
   RecogniserConfig cfg;
+  cfg.whole_window_parts();
   long n = 0, hc = 0;
   for (int part : {kBodyLeftArm, kBodyRightArm, kBodyLeftLeg, kBodyRightLeg}) {
     const eval::HybridScores h = eval::evaluate_hybrid(cmu(), cfg, part, 40);
@@ -128,26 +129,25 @@ TEST_CASE("eval: hybrid windows from real clips (one arm or leg replaced) give H
     hc += h.hc_with_part;
     CHECK(h.windows >= 30);
   }
-  // Issue 3 asks for >= 80 %; measured 65-75 % with the default thresholds (README "Reproducing
-  // the paper": the trade-off against HC on genuine cross-subject windows). Guard the floor.
+  // measured 72.2 % (puppetry-eval --hybrid 60 --part-subwindows 1 --part-pool 0 --percentile 0.9):
+  // below issue 3's 80 %, which the default sub-window rule reaches (next test)
   CHECK(double(hc) / n >= 0.60);
 }
 
 namespace {
-/// The part rule that reaches issue 3's DM / HC targets on CMU (README "DM and HC on real data"):
-/// parts compared over 5 sub-windows, candidates chosen by the rest of the body among the motion's
-/// 32 nearest windows, HC threshold at the 75th percentile. Not the library default: on the
-/// Kinect performer path it lowers arm-wave detection (puppetry-kinect-eval).
+/// The default part rule (RecogniserConfig{}): parts compared over 5 sub-windows, candidates
+/// chosen by the rest of the body among the motion's 32 nearest windows, HC threshold at the 75th
+/// percentile (README "Reproducing the paper", DM and HC on real data).
 RecogniserConfig part_rule_config() {
   RecogniserConfig cfg;
-  cfg.part_subwindows = 5;
-  cfg.part_pool = 32;
-  cfg.percentile = 0.75;
+  REQUIRE(cfg.part_subwindows == 5);
+  REQUIRE(cfg.part_pool == 32);
+  REQUIRE(cfg.percentile == 0.75);
   return cfg;
 }
 }  // namespace
 
-TEST_CASE("eval: part rule, hybrid windows from real clips give HC with the replaced part (issue 3: >= 80 %)", "[eval][real]") {
+TEST_CASE("eval: default part rule, hybrid windows from real clips give HC with the replaced part (issue 3: >= 80 %)", "[eval][real]") {
   PUPPETRY_REQUIRE_DATA(puppetry_test::cmu_dir(), "CMU clips");
   const RecogniserConfig cfg = part_rule_config();
   long n = 0, hc = 0, nd = 0, hcd = 0;
@@ -168,7 +168,7 @@ TEST_CASE("eval: part rule, hybrid windows from real clips give HC with the repl
   CHECK(double(hcd) / nd >= 0.83);
 }
 
-TEST_CASE("eval: part rule, DM rare on database motions, DM or HC on most windows of motions outside the database", "[eval][real]") {
+TEST_CASE("eval: default part rule, DM rare on database motions, DM or HC on most windows of motions outside the database", "[eval][real]") {
   PUPPETRY_REQUIRE_DATA(puppetry_test::cmu_dir(), "CMU clips");
   eval::Options opt;
   opt.protocol = eval::Protocol::SubjectLoo;
@@ -184,7 +184,7 @@ TEST_CASE("eval: part rule, DM rare on database motions, DM or HC on most window
        << " `other`-segment windows; trained-class accuracy " << 100 * s.trained_accuracy() << " %");
   CHECK(s.dm_share() < 0.05);            // measured 3.9 %
   CHECK(other > 0.80);        // measured 88.2 %
-  CHECK(pos < 0.28);                     // measured 25.2 % (default rule: 30.9 %)
+  CHECK(pos < 0.28);                     // measured 25.2 % (whole-window rule: 30.9 %)
   CHECK(neg > pos);
   CHECK(s.trained_accuracy() >= 0.90);   // measured 91.3 %
 }
