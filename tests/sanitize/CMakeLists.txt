@@ -1,8 +1,8 @@
 # Sanitizers in the suite (issue 7). `make test` (CI's only command) runs these ctest tests, each
 # of which configures, builds and runs a separate tree below this build folder (run_tree.cmake):
-#   sanitize_asan_ubsan      the suite (parser/input suites by default, everything with
-#                            PUPPETRY_TEST_SANITIZERS_FULL) under AddressSanitizer + UBSan
-#                            (-DPUPPETRY_SANITIZE=ON, -O1 -g), without the tests labelled `slow`
+#   sanitize_asan_ubsan      the whole suite (parser/input suites only with
+#                            -DPUPPETRY_TEST_SANITIZERS_FULL=OFF) under AddressSanitizer + UBSan
+#                            (-DPUPPETRY_SANITIZE=ON, -O1 -g1), without the tests labelled `slow`
 #                            (none at present) or `package` (install/consumer builds);
 #                            it includes test_reliability, so the fuzz regression corpus and the
 #                            seed corpora are replayed through the fuzz entry points under ASan+UBSan
@@ -15,15 +15,17 @@ if(NOT PUPPETRY_TEST_SANITIZERS OR PUPPETRY_SANITIZE OR PUPPETRY_TSAN)
 endif()
 set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_tree.cmake)
 set(_common -DSOURCE=${PUPPETRY_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER} -DJOBS=2)
-# In CI (`make test`) the ASan+UBSan tree builds and runs the parser and input suites
-# (test_core, test_io, test_inputs: every file format and dataset reader, the malformed-input
-# tables and the truncation/mutation sweep); -DPUPPETRY_TEST_SANITIZERS_FULL=ON runs the whole
-# suite (minus `package`) instead — not yet timed end to end (docs/readme/70-reliability.md).
+# In CI (`make test`) the ASan+UBSan tree builds and runs the whole suite (minus `package`):
+# PUPPETRY_TEST_SANITIZERS_FULL, on by default (timed end to end in docs/readme/70-reliability.md).
+# -DPUPPETRY_TEST_SANITIZERS_FULL=OFF scopes it to the parser and input suites (test_core,
+# test_io, test_inputs: every file format and dataset reader, the malformed-input tables and the
+# truncation/mutation sweep) for quicker local runs.
 # The full tree builds only `puppetry-tests` (the test executables and the tools ctest runs; no
-# other examples, no tests/headers compile checks: 59 of the 99 compilations of a full build).
+# other examples, no tests/headers compile checks: 59 of the 99 compilations of a full build),
+# at -O1 with line tables only (-g1: file:line in reports, less to compile than -g).
 # (A unity build would cut it further but the test sources are not unity-clean yet: anonymous
 # helpers such as write_text repeat across files of one executable.)
-option(PUPPETRY_TEST_SANITIZERS_FULL "ASan+UBSan tree runs the whole suite, not only the parser/input suites" OFF)
+option(PUPPETRY_TEST_SANITIZERS_FULL "ASan+UBSan tree runs the whole suite, not only the parser/input suites" ON)
 if(PUPPETRY_TEST_SANITIZERS_FULL)
   set(_asan_targets "-DTARGETS=puppetry-tests")
   set(_asan_flags "-DFLAGS=-DPUPPETRY_SANITIZE=ON")

@@ -14,7 +14,7 @@ if(NOT DEFINED JOBS)
   set(JOBS 2)
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${TREE} -DCMAKE_CXX_COMPILER=${CXX}
-                        -DCMAKE_BUILD_TYPE= "-DCMAKE_CXX_FLAGS=-O1 -g -fno-omit-frame-pointer"
+                        -DCMAKE_BUILD_TYPE= "-DCMAKE_CXX_FLAGS=-O1 -g1 -fno-omit-frame-pointer"
                         -DPUPPETRY_TEST_SANITIZERS=OFF -DPUPPETRY_BUILD_BENCHMARKS=OFF -DPUPPETRY_INSTALL=OFF ${FLAGS}
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
