@@ -178,6 +178,7 @@ void print_text(const eval::Scores& s, const eval::Options& opt, int combination
 int main(int argc, char** argv) {
   try {
     std::vector<std::string> train, test, mimicry, test_mimicry;
+    bool part_rule_set = false;  // --part-subwindows / --part-pool / --percentile / --whole-window-parts given
     eval::Options opt;
     bool json = false, window_set = false;
     std::string svg, labels_path, search = "", features = "heading", mode = "default";
@@ -218,14 +219,14 @@ int main(int argc, char** argv) {
       else if (o == "--dm-percentile") opt.config.dm_percentile = parse_double(o, val());
       else if (o == "--parts") opt.config.parts = parse_int(o, val());
       else if (o == "--balance") opt.config.balance = parse_double(o, val());
-      else if (o == "--percentile") opt.config.percentile = parse_double(o, val());
+      else if (o == "--percentile") { opt.config.percentile = parse_double(o, val()); part_rule_set = true; }
       else if (o == "--slack") { opt.config.slack = parse_double(o, val()); opt.paper_slack = opt.config.slack; }
       else if (o == "--dm-parts") opt.config.dm_out_parts = parse_int(o, val());
       else if (o == "--part-candidates") opt.config.part_candidates = parse_int(o, val());
-      else if (o == "--part-pool") opt.config.part_pool = parse_int(o, val());
-      else if (o == "--part-subwindows") opt.config.part_subwindows = parse_int(o, val());
+      else if (o == "--part-pool") { opt.config.part_pool = parse_int(o, val()); part_rule_set = true; }
+      else if (o == "--part-subwindows") { opt.config.part_subwindows = parse_int(o, val()); part_rule_set = true; }
       else if (o == "--robust-vote") opt.config.robust_vote = true;
-      else if (o == "--whole-window-parts") opt.config.whole_window_parts();
+      else if (o == "--whole-window-parts") { opt.config.whole_window_parts(); part_rule_set = true; }
       else if (o == "--no-robust-vote") opt.config.robust_vote = false;
       else if (o == "--per-dim-scale") opt.config.per_block_scale = false;
       else if (o == "--calibrate") {
@@ -293,6 +294,13 @@ int main(int argc, char** argv) {
       else
         std::fprintf(o, "), %d other:... clips (%ld frames) as negatives\n", a.other_clips, a.other_frames);
       for (const auto& e : a.calibration_errors) std::fprintf(o, "  uncalibrated (standing calibration failed): %s\n", e.c_str());
+    }
+    // Tracker examples in training: the whole-window part rule, as performer_recogniser_config()
+    // and puppetry-puppet use (the sub-window rule is the CMU default), unless the rule was given.
+    if (!mimicry.empty() && !part_rule_set && opt.method != eval::Method::Paper) {
+      opt.config.whole_window_parts();
+      std::fprintf(json ? stderr : stdout, "with --mimicry: whole-window part rule (RecogniserConfig::whole_window_parts; "
+                                           "--part-subwindows/--part-pool/--percentile override)\n");
     }
     if (!mimicry.empty())
       std::fprintf(json ? stderr : stdout, "performer-space examples are training-only in every fold; per-part/DM thresholds %s\n",
