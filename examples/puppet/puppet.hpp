@@ -117,14 +117,15 @@ inline RetargetOptions puppet_retarget_options() {
 }
 
 /// The recogniser configuration of the puppet: the library's defaults; with performer-space
-/// examples in the training set the per-part thresholds are calibrated across "subjects" that
-/// include the in-place examples (wide), so DM is decided when 3 of the 6 body parts are out
-/// (instead of 5) and the per-joint speed block weighs 0.5 (instead of 2): measured on the
-/// shipped demo performer, agreement with performer.tsv 60 % -> 71 %, the DM segment 0 % -> 93 %.
+/// examples in the training set performer_recogniser_config() (whole-window part rule, root
+/// travel block), and as the per-part thresholds are calibrated across "subjects" that include
+/// the in-place examples (wide), DM is decided when 3 of the 6 body parts are out (instead of 4)
+/// and the per-joint speed block weighs 0.5 (instead of 2): measured on the shipped demo
+/// performer, agreement with performer.tsv 60 % -> 71 %, the DM segment 0 % -> 93 %.
 inline RecogniserConfig puppet_config(bool with_examples) {
   RecogniserConfig c;
   if (with_examples) {
-    c.whole_window_parts();  // as performer_recogniser_config(): tracker examples in training
+    c = performer_recogniser_config();  // whole-window part rule, root travel block on
     c.dm_out_parts = 3;
     c.speed_weight = 0.5;
   }
