@@ -35,6 +35,16 @@ if(TARGET puppetry-openni-check)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
   set_tests_properties(openni_check_missing_oni openni_check_not_an_oni openni_check_bad_argument
                        PROPERTIES TIMEOUT 60)
+  # Under ASan (the sanitizer tree): OpenNI2 2.2's initialize() leaks ~2 kB blocks of its own
+  # (drivers loaded and unloaded; LeakSanitizer, 6-7 blocks, none from puppetry's code), in the
+  # two tests that reach it. Leak detection is off for those two only; every other check stays on.
+  if(PUPPETRY_SANITIZE)
+    set(_openni_asan "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=1")
+    set_tests_properties(openni_check_not_an_oni PROPERTIES ENVIRONMENT "${_openni_asan}")
+    if(TEST openni_check_no_device)
+      set_tests_properties(openni_check_no_device PROPERTIES ENVIRONMENT "${_openni_asan}")
+    endif()
+  endif()
 endif()
 
 # The adapter's NiTE2 code path against a scripted stand-in for NiTE2 (closed, not distributed).
