@@ -19,8 +19,8 @@
 #define PUPPETRY_FUZZ_HAVE_JSON 1
 #endif
 
-#include <puppetry/clip.hpp>
-#include <puppetry/skeleton.hpp>
+#include <puppetry/core/clip.hpp>
+#include <puppetry/core/skeleton.hpp>
 
 #include <unistd.h>
 

@@ -5,9 +5,9 @@
 
 #include <benchmark/benchmark.h>
 
-#if __has_include(<puppetry/features.hpp>)
-#include <puppetry/feature_window.hpp>
-#include <puppetry/features.hpp>
+#if __has_include(<puppetry/recognition/paper/features.hpp>)
+#include <puppetry/recognition/feature_window.hpp>
+#include <puppetry/recognition/paper/features.hpp>
 #include <vector>
 
 namespace {
@@ -40,8 +40,8 @@ BENCHMARK(BM_PaperFeatures)->ArgNames({"joints", "frames"})->ArgsProduct({{15, 3
 }  // namespace
 #endif
 
-#if __has_include(<puppetry/heading_features.hpp>)
-#include <puppetry/heading_features.hpp>
+#if __has_include(<puppetry/recognition/heading_features.hpp>)
+#include <puppetry/recognition/heading_features.hpp>
 
 namespace {
 

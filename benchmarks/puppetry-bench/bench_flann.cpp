@@ -11,9 +11,9 @@
 // Counters: build_s, recall (share of the exact 9 nearest found; 1 for exact searches).
 #include <benchmark/benchmark.h>
 
-#if defined(PUPPETRY_BENCH_HAVE_FLANN) && __has_include(<puppetry/flann_search.hpp>) && __has_include(<puppetry/knn_search.hpp>)
-#include <puppetry/flann_search.hpp>
-#include <puppetry/knn_search.hpp>
+#if defined(PUPPETRY_BENCH_HAVE_FLANN) && __has_include(<puppetry/recognition/flann_search.hpp>) && __has_include(<puppetry/recognition/knn_search.hpp>)
+#include <puppetry/recognition/flann_search.hpp>
+#include <puppetry/recognition/knn_search.hpp>
 
 #include <chrono>
 #include <map>

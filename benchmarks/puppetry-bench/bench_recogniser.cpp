@@ -3,7 +3,7 @@
 // tracker frame = features + projection + k-NN + voting + per-part distances.
 #include <benchmark/benchmark.h>
 
-#if __has_include(<puppetry/recogniser.hpp>) && __has_include(<puppetry/motion_database.hpp>)
+#if __has_include(<puppetry/recognition/recogniser.hpp>) && __has_include(<puppetry/recognition/motion_database.hpp>)
 #include "recogniser_fixture.hpp"
 
 namespace {

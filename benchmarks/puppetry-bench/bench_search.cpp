@@ -10,9 +10,9 @@
 
 #include <benchmark/benchmark.h>
 
-#if __has_include(<puppetry/exhaustive_search.hpp>) && __has_include(<puppetry/mask_search.hpp>)
-#include <puppetry/exhaustive_search.hpp>
-#include <puppetry/mask_search.hpp>
+#if __has_include(<puppetry/recognition/paper/exhaustive_search.hpp>) && __has_include(<puppetry/recognition/paper/mask_search.hpp>)
+#include <puppetry/recognition/paper/exhaustive_search.hpp>
+#include <puppetry/recognition/paper/mask_search.hpp>
 
 #endif
 
@@ -40,7 +40,7 @@ void BM_Baseline(benchmark::State& state) {
   state.SetLabel(c.shape.name);
 }
 
-#if __has_include(<puppetry/exhaustive_search.hpp>) && __has_include(<puppetry/mask_search.hpp>)
+#if __has_include(<puppetry/recognition/paper/exhaustive_search.hpp>) && __has_include(<puppetry/recognition/paper/mask_search.hpp>)
 /// The library's searches, on the same database and queries as the baseline. `agree` = share of
 /// the 64 queries on which the search returns the baseline's index (1 = all).
 template <class Search, pb::Sweep S>

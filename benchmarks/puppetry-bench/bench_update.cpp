@@ -12,13 +12,13 @@
 // material (the label says which); skipped with a message when neither is there.
 #include <benchmark/benchmark.h>
 
-#if __has_include(<puppetry/controller.hpp>) && __has_include(<puppetry/paper_recogniser.hpp>) && \
-    __has_include(<puppetry/recogniser.hpp>)
+#if __has_include(<puppetry/control/controller.hpp>) && __has_include(<puppetry/recognition/paper/paper_recogniser.hpp>) && \
+    __has_include(<puppetry/recognition/recogniser.hpp>)
 #include "cmu_fixture.hpp"
 #include "recogniser_fixture.hpp"
 
-#include <puppetry/controller.hpp>
-#include <puppetry/paper_recogniser.hpp>
+#include <puppetry/control/controller.hpp>
+#include <puppetry/recognition/paper/paper_recogniser.hpp>
 
 #if PUPPETRY_BENCH_HAVE_ASF
 namespace {

@@ -6,7 +6,7 @@
 
 #include "bench_data.hpp"
 
-#include <puppetry/clip.hpp>
+#include <puppetry/core/clip.hpp>
 
 #include <filesystem>
 #include <memory>

@@ -8,8 +8,8 @@
 #include "cmu_fixture.hpp"
 #include <synthetic_frames.hpp>  // tests/support
 
-#include <puppetry/motion_database.hpp>
-#include <puppetry/recogniser.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/recogniser.hpp>
 
 #include <cmath>
 #include <memory>

@@ -77,8 +77,8 @@ void register_sweep(const std::string& name, Sweep s, F fn) {
 
 }  // namespace puppetry_bench
 
-#if __has_include(<puppetry/paper_model.hpp>)
-#include <puppetry/paper_model.hpp>
+#if __has_include(<puppetry/recognition/paper/paper_model.hpp>)
+#include <puppetry/recognition/paper/paper_model.hpp>
 
 namespace puppetry_bench {
 

@@ -8,9 +8,9 @@
 // dof values. The values (lengths, directions, axes) are the project's own, not CMU's.
 #pragma once
 
-#include <puppetry/joint_map.hpp>
-#include <puppetry/pose.hpp>
-#include <puppetry/skeleton.hpp>
+#include <puppetry/core/joint_map.hpp>
+#include <puppetry/core/pose.hpp>
+#include <puppetry/core/skeleton.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

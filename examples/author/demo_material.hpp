@@ -6,7 +6,7 @@
 
 #include "demo_performer.hpp"
 
-#include <puppetry/clip.hpp>
+#include <puppetry/core/clip.hpp>
 
 #include <filesystem>
 #include <fstream>

@@ -6,9 +6,9 @@
 
 #include "demo_motions.hpp"
 
-#include <puppetry/body_parts.hpp>
-#include <puppetry/joint_map.hpp>
-#include <puppetry/tracker_frame.hpp>
+#include <puppetry/core/body_parts.hpp>
+#include <puppetry/core/joint_map.hpp>
+#include <puppetry/core/tracker_frame.hpp>
 
 #include <adapters/recording/recording.hpp>
 

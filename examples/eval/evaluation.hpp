@@ -6,16 +6,16 @@
 #include <adapters/asf/clip_index.hpp>
 #include <adapters/performer/mimicry_examples.hpp>
 
-#include <puppetry/exhaustive_search.hpp>
-#include <puppetry/features.hpp>
-#include <puppetry/heading_features.hpp>
-#include <puppetry/joint_labels.hpp>
-#include <puppetry/mask_search.hpp>
-#include <puppetry/motion_database.hpp>
-#include <puppetry/recogniser.hpp>
-#include <puppetry/thresholds.hpp>
+#include <puppetry/recognition/heading_features.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/paper/exhaustive_search.hpp>
+#include <puppetry/recognition/paper/features.hpp>
+#include <puppetry/recognition/paper/joint_labels.hpp>
+#include <puppetry/recognition/paper/mask_search.hpp>
+#include <puppetry/recognition/paper/thresholds.hpp>
+#include <puppetry/recognition/recogniser.hpp>
 #ifdef PUPPETRY_EVAL_FLANN
-#include <puppetry/flann_recogniser_search.hpp>
+#include <puppetry/recognition/flann_recogniser_search.hpp>
 #endif
 
 #include <algorithm>
@@ -650,7 +650,7 @@ inline HybridScores evaluate_hybrid(LoadedData& data, const RecogniserConfig& cf
 
 }  // namespace puppetry::eval
 
-#include <puppetry/intention_filter.hpp>
+#include <puppetry/recognition/intention_filter.hpp>
 
 namespace puppetry::eval {
 

@@ -2,7 +2,7 @@
 // clips (leave-one-out over segments, Fig. 9's confusion matrix) and goes further: clip- and
 // subject-held-out protocols, train/test on two indexes, window sweeps, paper mode vs default.
 #include "evaluation.hpp"
-#include <puppetry/mask_search.hpp>
+#include <puppetry/recognition/paper/mask_search.hpp>
 
 #include <puppetry/io/labels_json.hpp>
 

@@ -6,12 +6,12 @@
 // Performer: CMU subject 02's walk (02_01), seen as 15 tracker joints from 2.5 m, standing first.
 // The "recogniser" is scripted: DM, then MC walk, then HC walk with the right arm the performer's.
 // A ceiling on the way makes the character stoop; a box is picked up and carried to a goal.
-#include <puppetry/action_controller.hpp>
-#include <puppetry/clip_player.hpp>
-#include <puppetry/composer.hpp>
-#include <puppetry/controller.hpp>  // ScriptedRecogniser
-#include <puppetry/intention_filter.hpp>
-#include <puppetry/retarget.hpp>
+#include <puppetry/control/action_controller.hpp>
+#include <puppetry/control/clip_player.hpp>
+#include <puppetry/control/composer.hpp>
+#include <puppetry/control/controller.hpp>  // ScriptedRecogniser
+#include <puppetry/control/retarget.hpp>
+#include <puppetry/recognition/intention_filter.hpp>
 
 #include <adapters/asf/asf.hpp>
 

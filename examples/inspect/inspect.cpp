@@ -8,8 +8,8 @@
 #include <adapters/asf/asf.hpp>
 #include <adapters/bvh/bvh.hpp>
 
-#include <puppetry/clip.hpp>
-#include <puppetry/pose.hpp>
+#include <puppetry/core/clip.hpp>
+#include <puppetry/core/pose.hpp>
 
 #include <algorithm>
 #include <cstdio>

@@ -16,17 +16,17 @@
 #include <adapters/performer/teach_recording.hpp>
 #include <adapters/recording/recording.hpp>
 
-#include <puppetry/controller.hpp>
-#include <puppetry/heading_features.hpp>
+#include <puppetry/control/controller.hpp>
+#include <puppetry/input/performer_simulator.hpp>
+#include <puppetry/input/performer_space.hpp>
+#include <puppetry/input/skeleton_source.hpp>
+#include <puppetry/input/tracker_normaliser.hpp>
 #include <puppetry/io/labels_json.hpp>
-#include <puppetry/motion_database.hpp>
-#include <puppetry/paper_recogniser.hpp>
-#include <puppetry/performer_examples.hpp>
-#include <puppetry/performer_simulator.hpp>
-#include <puppetry/performer_space.hpp>
-#include <puppetry/recogniser.hpp>
-#include <puppetry/skeleton_source.hpp>
-#include <puppetry/tracker_normaliser.hpp>
+#include <puppetry/recognition/heading_features.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/paper/paper_recogniser.hpp>
+#include <puppetry/recognition/performer_examples.hpp>
+#include <puppetry/recognition/recogniser.hpp>
 
 #include <nlohmann/json.hpp>
 

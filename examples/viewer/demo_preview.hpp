@@ -13,10 +13,10 @@
 #include <adapters/asf/clip_index.hpp>
 #include <adapters/recording/recording.hpp>
 
-#include <puppetry/body_parts.hpp>
-#include <puppetry/clip.hpp>
-#include <puppetry/joint_map.hpp>
-#include <puppetry/retarget.hpp>
+#include <puppetry/control/retarget.hpp>
+#include <puppetry/core/body_parts.hpp>
+#include <puppetry/core/clip.hpp>
+#include <puppetry/core/joint_map.hpp>
 
 #include <cmath>
 #include <filesystem>

@@ -6,11 +6,11 @@
 
 #include "viewer_html.hpp"
 
-#include <puppetry/body_parts.hpp>
-#include <puppetry/intention.hpp>
-#include <puppetry/pose.hpp>
-#include <puppetry/skeleton.hpp>
-#include <puppetry/tracker_frame.hpp>
+#include <puppetry/core/body_parts.hpp>
+#include <puppetry/core/intention.hpp>
+#include <puppetry/core/pose.hpp>
+#include <puppetry/core/skeleton.hpp>
+#include <puppetry/core/tracker_frame.hpp>
 
 #include <fstream>
 #include <sstream>

@@ -1,42 +1,51 @@
 // puppetry — umbrella header: every header that needs only Eigen. Headers that need
 // nlohmann-json (<puppetry/io/labels_json.hpp>, target puppetry::json) or FLANN
-// (<puppetry/flann_search.hpp>, <puppetry/flann_recogniser_search.hpp>, target puppetry::flann)
+// (<puppetry/recognition/flann_search.hpp>, <puppetry/recognition/flann_recogniser_search.hpp>, target puppetry::flann)
 // are included on their own.
 #pragma once
 
-#include <puppetry/action_controller.hpp>
-#include <puppetry/body_parts.hpp>
-#include <puppetry/clip.hpp>
-#include <puppetry/clip_player.hpp>
-#include <puppetry/combination_table.hpp>
-#include <puppetry/composer.hpp>
-#include <puppetry/constraint_gate.hpp>
-#include <puppetry/controller.hpp>
-#include <puppetry/environment.hpp>
-#include <puppetry/exhaustive_search.hpp>
-#include <puppetry/feature_window.hpp>
-#include <puppetry/features.hpp>
-#include <puppetry/heading_features.hpp>
-#include <puppetry/intention.hpp>
-#include <puppetry/intention_filter.hpp>
-#include <puppetry/joint_labels.hpp>
-#include <puppetry/joint_map.hpp>
-#include <puppetry/knn_search.hpp>
-#include <puppetry/mask_search.hpp>
-#include <puppetry/motion_database.hpp>
-#include <puppetry/object_behaviour.hpp>
-#include <puppetry/paper_model.hpp>
-#include <puppetry/paper_recogniser.hpp>
-#include <puppetry/performer_examples.hpp>
-#include <puppetry/performer_simulator.hpp>
-#include <puppetry/performer_space.hpp>
-#include <puppetry/pose.hpp>
-#include <puppetry/recogniser.hpp>
-#include <puppetry/retarget.hpp>
-#include <puppetry/skeleton.hpp>
-#include <puppetry/skeleton_source.hpp>
-#include <puppetry/thresholds.hpp>
-#include <puppetry/tracker_filter.hpp>
-#include <puppetry/tracker_frame.hpp>
-#include <puppetry/tracker_normaliser.hpp>
-#include <puppetry/two_bone_ik.hpp>
+// core model
+#include <puppetry/core/body_parts.hpp>
+#include <puppetry/core/clip.hpp>
+#include <puppetry/core/intention.hpp>
+#include <puppetry/core/joint_map.hpp>
+#include <puppetry/core/pose.hpp>
+#include <puppetry/core/skeleton.hpp>
+#include <puppetry/core/tracker_frame.hpp>
+
+// input: skeleton sources, normalisation, performer space
+#include <puppetry/input/performer_simulator.hpp>
+#include <puppetry/input/performer_space.hpp>
+#include <puppetry/input/skeleton_source.hpp>
+#include <puppetry/input/tracker_filter.hpp>
+#include <puppetry/input/tracker_normaliser.hpp>
+
+// recognition: the default data-driven recogniser
+#include <puppetry/recognition/feature_window.hpp>
+#include <puppetry/recognition/heading_features.hpp>
+#include <puppetry/recognition/intention_filter.hpp>
+#include <puppetry/recognition/knn_search.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/performer_examples.hpp>
+#include <puppetry/recognition/recogniser.hpp>
+
+// recognition/paper: the paper's method (Eq. 1-5, Algorithm 1)
+#include <puppetry/recognition/paper/combination_table.hpp>
+#include <puppetry/recognition/paper/constraint_gate.hpp>
+#include <puppetry/recognition/paper/exhaustive_search.hpp>
+#include <puppetry/recognition/paper/features.hpp>
+#include <puppetry/recognition/paper/joint_labels.hpp>
+#include <puppetry/recognition/paper/mask_search.hpp>
+#include <puppetry/recognition/paper/paper_model.hpp>
+#include <puppetry/recognition/paper/paper_recogniser.hpp>
+#include <puppetry/recognition/paper/thresholds.hpp>
+
+// control: retargeting, clip player, composer, action controller
+#include <puppetry/control/action_controller.hpp>
+#include <puppetry/control/clip_player.hpp>
+#include <puppetry/control/composer.hpp>
+#include <puppetry/control/controller.hpp>
+#include <puppetry/control/environment.hpp>
+#include <puppetry/control/object_behaviour.hpp>
+#include <puppetry/control/retarget.hpp>
+#include <puppetry/control/two_bone_ik.hpp>

@@ -6,7 +6,7 @@
 
 #include <catch2/catch.hpp>
 
-#include <puppetry/tracker_frame.hpp>
+#include <puppetry/core/tracker_frame.hpp>
 #include <synthetic_frames.hpp>  // tests/support
 
 #include <cmath>
@@ -43,8 +43,8 @@ TEST_CASE("alloc hook: counts operator new, std::vector growth and malloc", "[al
   CHECK(allocations_during([] { volatile int x = 1; (void)x; }) == 0);
 }
 
-#if __has_include(<puppetry/feature_window.hpp>)
-#include <puppetry/feature_window.hpp>
+#if __has_include(<puppetry/recognition/feature_window.hpp>)
+#include <puppetry/recognition/feature_window.hpp>
 
 TEST_CASE("alloc: FeatureWindow::push allocates nothing", "[alloc]") {
   puppetry::FeatureWindow w(8);
@@ -56,8 +56,8 @@ TEST_CASE("alloc: FeatureWindow::push allocates nothing", "[alloc]") {
 }
 #endif
 
-#if __has_include(<puppetry/features.hpp>)
-#include <puppetry/features.hpp>
+#if __has_include(<puppetry/recognition/paper/features.hpp>)
+#include <puppetry/recognition/paper/features.hpp>
 
 TEST_CASE("alloc: PaperFeatures::compute allocates nothing (15 and 31 joints)", "[alloc]") {
   for (int joints : {15, 31}) {
@@ -80,8 +80,8 @@ TEST_CASE("alloc: PaperFeatures::compute allocates nothing (15 and 31 joints)", 
 }
 #endif
 
-#if __has_include(<puppetry/heading_features.hpp>)
-#include <puppetry/heading_features.hpp>
+#if __has_include(<puppetry/recognition/heading_features.hpp>)
+#include <puppetry/recognition/heading_features.hpp>
 
 TEST_CASE("alloc: HeadingFeatures::compute allocates nothing", "[alloc]") {
   for (int parts : {1, 2, 3}) {
@@ -102,9 +102,9 @@ TEST_CASE("alloc: HeadingFeatures::compute allocates nothing", "[alloc]") {
 }
 #endif
 
-#if __has_include(<puppetry/exhaustive_search.hpp>) && __has_include(<puppetry/mask_search.hpp>)
-#include <puppetry/exhaustive_search.hpp>
-#include <puppetry/mask_search.hpp>
+#if __has_include(<puppetry/recognition/paper/exhaustive_search.hpp>) && __has_include(<puppetry/recognition/paper/mask_search.hpp>)
+#include <puppetry/recognition/paper/exhaustive_search.hpp>
+#include <puppetry/recognition/paper/mask_search.hpp>
 
 namespace {
 
@@ -185,9 +185,9 @@ TEST_CASE("alloc: ExhaustiveSearch::run and MaskSearch::run allocate nothing", "
 }
 #endif
 
-#if __has_include(<puppetry/recogniser.hpp>) && __has_include(<puppetry/motion_database.hpp>)
-#include <puppetry/motion_database.hpp>
-#include <puppetry/recogniser.hpp>
+#if __has_include(<puppetry/recognition/recogniser.hpp>) && __has_include(<puppetry/recognition/motion_database.hpp>)
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/recogniser.hpp>
 
 namespace {
 
@@ -232,8 +232,8 @@ TEST_CASE("alloc: default Recogniser::push allocates nothing after construction 
 }
 #endif
 
-#if __has_include(<puppetry/paper_recogniser.hpp>)
-#include <puppetry/paper_recogniser.hpp>
+#if __has_include(<puppetry/recognition/paper/paper_recogniser.hpp>)
+#include <puppetry/recognition/paper/paper_recogniser.hpp>
 
 TEST_CASE("alloc: PaperRecogniser::recognise (features + gate + search) allocates nothing", "[alloc]") {
   using namespace puppetry;
@@ -275,8 +275,8 @@ TEST_CASE("alloc: PaperRecogniser::recognise (features + gate + search) allocate
 }
 #endif
 
-#if __has_include(<puppetry/knn_search.hpp>)
-#include <puppetry/knn_search.hpp>
+#if __has_include(<puppetry/recognition/knn_search.hpp>)
+#include <puppetry/recognition/knn_search.hpp>
 
 namespace {
 std::vector<float> clustered_rows(int n, int dim, std::mt19937& rng) {
@@ -310,8 +310,8 @@ TEST_CASE("alloc: BruteForceKnn::knn allocates nothing", "[alloc]") {
   CHECK(found == 640 * 14);
 }
 
-#if defined(PUPPETRY_TEST_HAVE_FLANN) && __has_include(<puppetry/flann_search.hpp>)
-#include <puppetry/flann_search.hpp>
+#if defined(PUPPETRY_TEST_HAVE_FLANN) && __has_include(<puppetry/recognition/flann_search.hpp>)
+#include <puppetry/recognition/flann_search.hpp>
 
 TEST_CASE("alloc: FlannSearch kNN queries allocate nothing (exact kd-tree, linear)", "[alloc]") {
   std::mt19937 rng(6);
@@ -357,9 +357,9 @@ TEST_CASE("alloc: FlannSearch single kd-tree allocates only FLANN's own per-quer
 #endif
 #endif
 
-#if __has_include(<puppetry/controller.hpp>) && __has_include("../controller/scenario.hpp")
+#if __has_include(<puppetry/control/controller.hpp>) && __has_include("../controller/scenario.hpp")
 #include "../controller/scenario.hpp"  // the controller tests' synthetic CMU-like library and performer
-#include <puppetry/controller.hpp>
+#include <puppetry/control/controller.hpp>
 
 namespace {
 
@@ -419,7 +419,7 @@ TEST_CASE("alloc: Controller::update allocates nothing after warm-up (scripted M
   CHECK(modes[2] > 0);
 }
 
-#if __has_include(<puppetry/recogniser.hpp>) && __has_include(<puppetry/motion_database.hpp>)
+#if __has_include(<puppetry/recognition/recogniser.hpp>) && __has_include(<puppetry/recognition/motion_database.hpp>)
 TEST_CASE("alloc: Controller<Recogniser>::update (default recogniser) allocates nothing after warm-up", "[alloc]") {
   using namespace puppetry;
   const Skeleton character = synth::cmu_like(1.0), performer = synth::cmu_like(0.9);
@@ -442,7 +442,7 @@ TEST_CASE("alloc: Controller<Recogniser>::update (default recogniser) allocates 
 }
 #endif
 
-#if __has_include(<puppetry/paper_recogniser.hpp>)
+#if __has_include(<puppetry/recognition/paper/paper_recogniser.hpp>)
 namespace {
 /// The paper's recogniser behind the Controller's push() concept (as puppetry-bench does).
 struct PaperPush {

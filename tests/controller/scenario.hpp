@@ -2,8 +2,8 @@
 // CMU-like skeleton and a performer stream (standing, waving, reaching) for controller tests.
 #pragma once
 
-#include <puppetry/clip_player.hpp>
-#include <puppetry/controller.hpp>
+#include <puppetry/control/clip_player.hpp>
+#include <puppetry/control/controller.hpp>
 
 #include "synthetic.hpp"
 

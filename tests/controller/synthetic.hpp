@@ -3,11 +3,11 @@
 // performer made from a scaled copy of the skeleton, seen by a sensor facing it.
 #pragma once
 
-#include <puppetry/clip.hpp>
-#include <puppetry/joint_map.hpp>
-#include <puppetry/pose.hpp>
-#include <puppetry/skeleton.hpp>
-#include <puppetry/tracker_frame.hpp>
+#include <puppetry/core/clip.hpp>
+#include <puppetry/core/joint_map.hpp>
+#include <puppetry/core/pose.hpp>
+#include <puppetry/core/skeleton.hpp>
+#include <puppetry/core/tracker_frame.hpp>
 
 #include <Eigen/Geometry>
 

@@ -1,6 +1,6 @@
 // Controller::update allocates nothing after construction and warm-up (DESIGN.md: runtime jobs
 // do not allocate): global operator new / delete are counted in this test executable.
-#include <puppetry/controller.hpp>
+#include <puppetry/control/controller.hpp>
 
 #include "scenario.hpp"
 

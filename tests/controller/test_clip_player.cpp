@@ -1,6 +1,6 @@
 // Motion controller player (paper Sect. 3 MC, 5.1): root motion at the clip's speed, turning
 // variants turn, phase-continuous loops, one-shot jumps return, crossfades, requested clip time.
-#include <puppetry/clip_player.hpp>
+#include <puppetry/control/clip_player.hpp>
 
 #include "scenario.hpp"
 

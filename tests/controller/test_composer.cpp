@@ -1,7 +1,7 @@
 // Composition (paper Sect. 3 / 4.4 / 6.1): DM follows the retargeted performer, root included,
 // feet on the floor unless jumping; HC walk + wave (Fig. 1 right / Fig. 3 left): legs and root
 // from the walk clip, the waving arm from the performer, relative to the clip's torso.
-#include <puppetry/controller.hpp>
+#include <puppetry/control/controller.hpp>
 
 #include "scenario.hpp"
 

@@ -1,7 +1,7 @@
 // Environment constraints E (paper Sect. 5.1, Fig. 4): stooping under ceilings with the feet
 // planted on the clip's contacts by two-bone IK, the head never through; walls the root never
 // crosses.
-#include <puppetry/controller.hpp>
+#include <puppetry/control/controller.hpp>
 
 #include "scenario.hpp"
 

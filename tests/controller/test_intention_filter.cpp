@@ -1,9 +1,9 @@
 // Stability layer (DESIGN.md item 7): hysteresis / minimum dwell on mode and motion, fast
 // one-shots, pass-through of clip times within a held state, off-able. And the recogniser
 // concept: the default Recogniser and the ScriptedRecogniser both satisfy it.
-#include <puppetry/controller.hpp>
-#include <puppetry/intention_filter.hpp>
-#include <puppetry/recogniser.hpp>
+#include <puppetry/control/controller.hpp>
+#include <puppetry/recognition/intention_filter.hpp>
+#include <puppetry/recognition/recogniser.hpp>
 
 #include <catch2/catch.hpp>
 

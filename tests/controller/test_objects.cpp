@@ -1,7 +1,7 @@
 // Object behaviours B (paper Sect. 5.2, Figs. 5-6): a scripted task — walk to a box, reach,
 // carry it to a goal, release — completes with its events in order; two-handed holds release
 // when the hands move apart; B = false never grabs.
-#include <puppetry/controller.hpp>
+#include <puppetry/control/controller.hpp>
 
 #include "scenario.hpp"
 

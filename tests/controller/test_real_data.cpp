@@ -1,7 +1,7 @@
 // The controller on real CMU clips (../shared/data/cmu, skipped when absent): MC root speed
 // against INDEX.tsv's measured speed, turning, HC walk + wave with another subject as the
 // performer, stooping, walls, and DM retargeting between two real skeletons.
-#include <puppetry/controller.hpp>
+#include <puppetry/control/controller.hpp>
 
 #include <adapters/asf/asf.hpp>
 #include <adapters/asf/clip_index.hpp>

@@ -1,7 +1,7 @@
 // Retargeting (paper Sect. 6.1, ref. [43]): performers of other sizes drive the character on its
 // own bone lengths with the same joint directions; the character follows the performer's joints
 // (in the character's scaled space) within 5 cm.
-#include <puppetry/retarget.hpp>
+#include <puppetry/control/retarget.hpp>
 
 #include "synthetic.hpp"
 

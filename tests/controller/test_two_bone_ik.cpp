@@ -1,6 +1,6 @@
 // Two-bone IK (paper Sect. 5.1 / 6.1, Kallmann's analytic solver): reachable targets within 1 mm,
 // unreachable ones give a straight limb pointing at the target, degenerate input gives no NaN.
-#include <puppetry/two_bone_ik.hpp>
+#include <puppetry/control/two_bone_ik.hpp>
 
 #include "synthetic.hpp"
 

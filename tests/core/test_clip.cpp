@@ -1,4 +1,4 @@
-#include <puppetry/clip.hpp>
+#include <puppetry/core/clip.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-#include <puppetry/joint_map.hpp>
+#include <puppetry/core/joint_map.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,5 +1,5 @@
-#include <puppetry/pose.hpp>
-#include <puppetry/skeleton.hpp>
+#include <puppetry/core/pose.hpp>
+#include <puppetry/core/skeleton.hpp>
 
 #include <catch2/catch.hpp>
 

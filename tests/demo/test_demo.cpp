@@ -11,7 +11,7 @@
 #include <adapters/asf/clip_index.hpp>
 #include <adapters/recording/recording.hpp>
 
-#include <puppetry/joint_map.hpp>
+#include <puppetry/core/joint_map.hpp>
 
 #include <catch2/catch.hpp>
 

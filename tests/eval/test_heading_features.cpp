@@ -1,9 +1,9 @@
 // HeadingFeatures (the default feature set) and MotionDatabase labelling: synthetic checks.
 #include <catch2/catch.hpp>
 
-#include <puppetry/features.hpp>
-#include <puppetry/heading_features.hpp>
-#include <puppetry/motion_database.hpp>
+#include <puppetry/recognition/heading_features.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/paper/features.hpp>
 
 #include <Eigen/Geometry>
 

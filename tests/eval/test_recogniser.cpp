@@ -2,9 +2,9 @@
 // of them, HC with the right part when one arm does something else, NaN input, push == offline.
 #include <catch2/catch.hpp>
 
-#include <puppetry/intention_filter.hpp>
-#include <puppetry/motion_database.hpp>
-#include <puppetry/recogniser.hpp>
+#include <puppetry/recognition/intention_filter.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/recogniser.hpp>
 
 #include <chrono>
 #include <cmath>

@@ -2,7 +2,7 @@
 #pragma once
 
 #include <adapters/datasets/datasets.hpp>
-#include <puppetry/tracker_filter.hpp>
+#include <puppetry/input/tracker_filter.hpp>
 
 #include <cmath>
 #include <vector>

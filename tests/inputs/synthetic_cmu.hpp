@@ -2,8 +2,8 @@
 // (a walk and a right-arm wave), for simulator tests that do not need the real data.
 #pragma once
 
-#include <puppetry/clip.hpp>
-#include <puppetry/joint_map.hpp>
+#include <puppetry/core/clip.hpp>
+#include <puppetry/core/joint_map.hpp>
 
 #include <cmath>
 

@@ -1,5 +1,5 @@
 #include <adapters/datasets/datasets.hpp>
-#include <puppetry/skeleton_source.hpp>
+#include <puppetry/input/skeleton_source.hpp>
 
 #include <test_data.hpp>
 

@@ -1,8 +1,8 @@
 #include "filter_metrics.hpp"
 #include "synthetic_cmu.hpp"
 
-#include <puppetry/performer_simulator.hpp>
-#include <puppetry/tracker_filter.hpp>
+#include <puppetry/input/performer_simulator.hpp>
+#include <puppetry/input/tracker_filter.hpp>
 
 #include <test_data.hpp>
 

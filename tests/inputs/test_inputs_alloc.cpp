@@ -3,10 +3,10 @@
 #include "../alloc/alloc_hook.hpp"
 #include "synthetic_cmu.hpp"
 
-#include <puppetry/performer_simulator.hpp>
-#include <puppetry/skeleton_source.hpp>
-#include <puppetry/tracker_filter.hpp>
-#include <puppetry/tracker_normaliser.hpp>
+#include <puppetry/input/performer_simulator.hpp>
+#include <puppetry/input/skeleton_source.hpp>
+#include <puppetry/input/tracker_filter.hpp>
+#include <puppetry/input/tracker_normaliser.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,5 +1,5 @@
 #include <adapters/datasets/datasets.hpp>
-#include <puppetry/tracker_normaliser.hpp>
+#include <puppetry/input/tracker_normaliser.hpp>
 
 #include <test_data.hpp>
 

@@ -1,7 +1,7 @@
 // The NiTE2 path of the OpenNI adapter, against a scripted stand-in for NiTE2 (fake_nite/NiTE.h).
 #include <adapters/openni/openni_source.hpp>
-#include <puppetry/skeleton_source.hpp>
-#include <puppetry/tracker_normaliser.hpp>
+#include <puppetry/input/skeleton_source.hpp>
+#include <puppetry/input/tracker_normaliser.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -243,7 +243,7 @@ TEST_CASE("recording: real UTKinect and MSR frames round-trip bit-identically", 
   }
 }
 
-#include <puppetry/tracker_normaliser.hpp>
+#include <puppetry/input/tracker_normaliser.hpp>
 
 TEST_CASE("recording: several bodies per instant replay through FollowedBody", "[inputs][recording]") {
   const auto path = tmp_file("bodies.jsonl").string();

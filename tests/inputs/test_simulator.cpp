@@ -1,8 +1,8 @@
 #include "synthetic_cmu.hpp"
 
-#include <puppetry/performer_simulator.hpp>
-#include <puppetry/skeleton_source.hpp>
-#include <puppetry/tracker_normaliser.hpp>
+#include <puppetry/input/performer_simulator.hpp>
+#include <puppetry/input/skeleton_source.hpp>
+#include <puppetry/input/tracker_normaliser.hpp>
 
 #include <test_data.hpp>
 

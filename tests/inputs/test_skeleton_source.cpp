@@ -1,4 +1,4 @@
-#include <puppetry/skeleton_source.hpp>
+#include <puppetry/input/skeleton_source.hpp>
 
 #include <catch2/catch.hpp>
 

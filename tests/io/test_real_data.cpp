@@ -5,8 +5,8 @@
 #include <adapters/asf/clip_index.hpp>
 #include <adapters/bvh/bvh.hpp>
 
-#include <puppetry/joint_map.hpp>
-#include <puppetry/pose.hpp>
+#include <puppetry/core/joint_map.hpp>
+#include <puppetry/core/pose.hpp>
 
 #include <catch2/catch.hpp>
 

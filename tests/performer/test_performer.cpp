@@ -2,8 +2,8 @@
 // PartHysteresis, and the leave-one-Kinect-subject-out targets on the real recordings.
 #include <adapters/performer/kinect_eval.hpp>
 
-#include <puppetry/performer_examples.hpp>
-#include <puppetry/performer_space.hpp>
+#include <puppetry/input/performer_space.hpp>
+#include <puppetry/recognition/performer_examples.hpp>
 
 #include <test_data.hpp>
 

@@ -1,7 +1,7 @@
 // Tests: FeatureWindow ring buffer and PaperFeatures (paper Sect. 4.1, Eq. 1-2).
-#include <puppetry/body_parts.hpp>
-#include <puppetry/feature_window.hpp>
-#include <puppetry/features.hpp>
+#include <puppetry/core/body_parts.hpp>
+#include <puppetry/recognition/feature_window.hpp>
+#include <puppetry/recognition/paper/features.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,7 +1,7 @@
 // Tests: FlannSearch (exact settings) returns BruteForceKnn's nearest neighbours; the approximate
 // setting's recall; allocation per query; errors (paper Sect. 4.4 nearest-neighbour search).
-#include <puppetry/flann_search.hpp>
-#include <puppetry/knn_search.hpp>
+#include <puppetry/recognition/flann_search.hpp>
+#include <puppetry/recognition/knn_search.hpp>
 
 #include "alloc_counter.hpp"
 

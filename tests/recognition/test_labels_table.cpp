@@ -1,12 +1,12 @@
 // Tests: joint labels (Sect. 4.2), labels JSON, CombinationTable (Sect. 4.3), thresholds (Sect. 4.4),
 // the constrained-joint gate.
-#include <puppetry/combination_table.hpp>
-#include <puppetry/constraint_gate.hpp>
-#include <puppetry/features.hpp>
 #include <puppetry/io/labels_json.hpp>
-#include <puppetry/joint_labels.hpp>
-#include <puppetry/mask_search.hpp>
-#include <puppetry/thresholds.hpp>
+#include <puppetry/recognition/paper/combination_table.hpp>
+#include <puppetry/recognition/paper/constraint_gate.hpp>
+#include <puppetry/recognition/paper/features.hpp>
+#include <puppetry/recognition/paper/joint_labels.hpp>
+#include <puppetry/recognition/paper/mask_search.hpp>
+#include <puppetry/recognition/paper/thresholds.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,6 +1,6 @@
 // Tests: PaperRecogniser, the paper's method end to end (Sect. 4: Eq. 1-2 features, Sect. 4.2
 // labels and gate, Sect. 4.3 table, Sect. 4.4 thresholds and search) on a synthetic performer.
-#include <puppetry/paper_recogniser.hpp>
+#include <puppetry/recognition/paper/paper_recogniser.hpp>
 
 #include "alloc_counter.hpp"
 

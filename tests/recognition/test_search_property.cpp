@@ -1,8 +1,8 @@
 // Property tests: ExhaustiveSearch (Algorithm 1 as DESIGN item 5 reads it) and MaskSearch return
 // the same table index on random databases and queries (paper Sect. 4.4, Eq. 3-5), and the
 // returned entry is the optimum under the documented order (checked by a naive reference).
-#include <puppetry/exhaustive_search.hpp>
-#include <puppetry/mask_search.hpp>
+#include <puppetry/recognition/paper/exhaustive_search.hpp>
+#include <puppetry/recognition/paper/mask_search.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -18,10 +18,10 @@
 //   kJump            the whole skeleton is displaced by `shift` (a tracker re-registration)
 #pragma once
 
-#include <puppetry/intention.hpp>
-#include <puppetry/joint_map.hpp>
-#include <puppetry/skeleton_source.hpp>
-#include <puppetry/tracker_frame.hpp>
+#include <puppetry/core/intention.hpp>
+#include <puppetry/core/joint_map.hpp>
+#include <puppetry/core/tracker_frame.hpp>
+#include <puppetry/input/skeleton_source.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -8,12 +8,12 @@
 #include <adapters/asf/asf.hpp>
 #include <adapters/asf/clip_index.hpp>
 
-#include <puppetry/clip_player.hpp>
-#include <puppetry/controller.hpp>
-#include <puppetry/heading_features.hpp>
-#include <puppetry/motion_database.hpp>
-#include <puppetry/performer_simulator.hpp>
-#include <puppetry/recogniser.hpp>
+#include <puppetry/control/clip_player.hpp>
+#include <puppetry/control/controller.hpp>
+#include <puppetry/input/performer_simulator.hpp>
+#include <puppetry/recognition/heading_features.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/recogniser.hpp>
 
 #include "../controller/scenario.hpp"
 

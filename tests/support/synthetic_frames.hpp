@@ -3,7 +3,7 @@
 // of a feature set depends on joints × frames only, and an allocation test only needs valid frames.
 #pragma once
 
-#include <puppetry/tracker_frame.hpp>
+#include <puppetry/core/tracker_frame.hpp>
 
 #include <cmath>
 

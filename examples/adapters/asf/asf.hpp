@@ -35,9 +35,9 @@
 
 #include "../common/text.hpp"
 
-#include <puppetry/clip.hpp>
-#include <puppetry/pose.hpp>
-#include <puppetry/skeleton.hpp>
+#include <puppetry/core/clip.hpp>
+#include <puppetry/core/pose.hpp>
+#include <puppetry/core/skeleton.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

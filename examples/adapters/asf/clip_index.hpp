@@ -18,8 +18,8 @@
 #include "../common/text.hpp"
 #include "asf.hpp"
 
-#include <puppetry/clip.hpp>
-#include <puppetry/motion_database.hpp>
+#include <puppetry/core/clip.hpp>
+#include <puppetry/recognition/motion_database.hpp>
 
 #include <cstdio>
 #include <filesystem>

@@ -3,7 +3,7 @@
 // strict number parsing and errors that name the file and the line (ARCHITECTURE.md: errors).
 #pragma once
 
-#include <puppetry/skeleton.hpp>
+#include <puppetry/core/skeleton.hpp>
 
 #include <cctype>
 #include <charconv>

@@ -2,10 +2,10 @@
 // camera-to-world convention, number parsing with file:line errors, and the frames container.
 #pragma once
 
-#include <puppetry/joint_map.hpp>
-#include <puppetry/skeleton.hpp>
-#include <puppetry/skeleton_source.hpp>
-#include <puppetry/tracker_frame.hpp>
+#include <puppetry/core/joint_map.hpp>
+#include <puppetry/core/skeleton.hpp>
+#include <puppetry/core/tracker_frame.hpp>
+#include <puppetry/input/skeleton_source.hpp>
 
 #include <Eigen/Core>
 

@@ -24,9 +24,9 @@
 // beside the executable, as NiTE's own samples do.
 #pragma once
 
-#include <puppetry/joint_map.hpp>
-#include <puppetry/skeleton.hpp>
-#include <puppetry/tracker_frame.hpp>
+#include <puppetry/core/joint_map.hpp>
+#include <puppetry/core/skeleton.hpp>
+#include <puppetry/core/tracker_frame.hpp>
 
 #include <OpenNI.h>
 #ifdef PUPPETRY_HAVE_NITE2

@@ -9,11 +9,11 @@
 #include <adapters/asf/clip_index.hpp>
 #include <adapters/performer/mimicry_examples.hpp>
 
-#include <puppetry/heading_features.hpp>
-#include <puppetry/motion_database.hpp>
-#include <puppetry/performer_examples.hpp>
-#include <puppetry/performer_space.hpp>
-#include <puppetry/recogniser.hpp>
+#include <puppetry/input/performer_space.hpp>
+#include <puppetry/recognition/heading_features.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/performer_examples.hpp>
+#include <puppetry/recognition/recogniser.hpp>
 
 #include <array>
 #include <chrono>

@@ -7,9 +7,9 @@
 
 #include <adapters/datasets/mimicry.hpp>
 
-#include <puppetry/motion_database.hpp>
-#include <puppetry/performer_examples.hpp>
-#include <puppetry/performer_space.hpp>
+#include <puppetry/input/performer_space.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/performer_examples.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,8 @@
 
 #include <adapters/recording/recording.hpp>
 
-#include <puppetry/motion_database.hpp>
-#include <puppetry/performer_examples.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/performer_examples.hpp>
 
 #include <string>
 #include <vector>

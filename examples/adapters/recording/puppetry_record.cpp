@@ -15,9 +15,9 @@
 #include <adapters/asf/asf.hpp>
 #include <adapters/datasets/datasets.hpp>
 #include <adapters/recording/recording.hpp>
-#include <puppetry/performer_simulator.hpp>
-#include <puppetry/skeleton_source.hpp>
-#include <puppetry/tracker_normaliser.hpp>
+#include <puppetry/input/performer_simulator.hpp>
+#include <puppetry/input/skeleton_source.hpp>
+#include <puppetry/input/tracker_normaliser.hpp>
 
 #include <cstdio>
 #include <cstdlib>

@@ -37,10 +37,10 @@
 // puppetry::Error "<file>:<line>: <what>".
 #pragma once
 
-#include <puppetry/joint_map.hpp>
-#include <puppetry/skeleton.hpp>
-#include <puppetry/skeleton_source.hpp>
-#include <puppetry/tracker_frame.hpp>
+#include <puppetry/core/joint_map.hpp>
+#include <puppetry/core/skeleton.hpp>
+#include <puppetry/core/tracker_frame.hpp>
+#include <puppetry/input/skeleton_source.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -2,7 +2,7 @@
 // link puppetry::json). Format: data/labels/paper.json.
 #pragma once
 
-#include <puppetry/joint_labels.hpp>
+#include <puppetry/recognition/paper/joint_labels.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -1,5 +1,5 @@
 // Packaging test consumer: the puppetry::json component (nlohmann-json plus puppetry's io/ headers).
-#include <puppetry/skeleton.hpp>
+#include <puppetry/core/skeleton.hpp>
 #if __has_include(<puppetry/io/labels_json.hpp>)
 #include <puppetry/io/labels_json.hpp>
 #endif

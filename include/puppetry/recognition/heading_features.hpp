@@ -1,0 +1,251 @@
+// puppetry — HeadingFeatures: the default recogniser's richer feature set (DESIGN.md items 1 and
+// 6; replaces the scalars of paper Eq. 1-2 by vectors): per joint the mean position and mean
+// velocity relative to the root, in the root's heading frame, plus the root's yaw rate and
+// vertical velocity, each optionally averaged over 2-3 consecutive parts of the window.
+#pragma once
+
+#include <puppetry/core/body_parts.hpp>
+#include <puppetry/core/skeleton.hpp>
+#include <puppetry/core/tracker_frame.hpp>
+#include <puppetry/recognition/feature_window.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace puppetry {
+
+/// Feature blocks (one standardisation scale and one weight per block, DESIGN.md item 6).
+enum HeadingBlock : int { kBlockPosition = 0, kBlockVelocity, kBlockYawRate, kBlockVertical, kBlockVerticalSpeed, kBlockSpeed, kBlockTravel, kHeadingBlockCount };
+
+inline const char* heading_block_name(int b) {
+  static const char* const n[kHeadingBlockCount] = {"position", "velocity", "yaw_rate", "vertical_velocity", "vertical_speed", "speed", "travel"};
+  return (b >= 0 && b < kHeadingBlockCount) ? n[b] : "?";
+}
+
+/// Heading-frame features of a window of TrackerFrames (15 TrackerJoints, root = torso).
+///
+/// Heading: the horizontal "left" direction L = (left_hip - right_hip) + (left_shoulder -
+/// right_shoulder) projected on the floor (the two lines a Kinect gives too), forward F = L x up.
+/// Every frame is expressed in its own heading frame (x = left, y = up, z = forward).
+///
+/// Layout for `parts` = P sub-windows (the window split into P consecutive, near-equal runs):
+///   [P x 14 joints x 3]  mean position relative to the root            (block position)
+///   [P x 14 joints x 3]  mean velocity relative to the root, m/s       (block velocity)
+///   [P]                  mean root yaw rate, rad/s (+ = turning left)  (block yaw_rate)
+///   [P]                  mean root vertical velocity, m/s              (block vertical_velocity)
+///   [P]                  mean |root vertical velocity|, m/s            (block vertical_speed)
+///   [P x 14 joints]      mean speed |v_j - v_root|, m/s (paper Eq. 2)  (block speed)
+///   [P]                  root travel speed: horizontal root displacement over the run / its
+///                        duration, less travel_dead_zone, m/s (>= 0)   (block travel)
+/// The travel block is the only feature of the root's horizontal translation. The default
+/// recogniser gives it weight 0 (RecogniserConfig::travel_weight): a performer mimicking
+/// locomotion in place does not travel, so on the CMU path it is switched off. Database mocap
+/// clips count as mimicked in place (DESIGN.md item 6: no feature of their root translation):
+/// MotionDatabase::build_windows zeroes their travel block (in_place_features()); only tracker
+/// examples (add_frames: recordings of how performers really move) keep it.
+/// compute() does not allocate.
+struct HeadingFeatures {
+  using Scalar = double;
+  static constexpr int kJoints = kTrackerJointCount - 1;  // every TrackerJoint but the root
+  static constexpr int kRoot = kTorso;
+
+  int parts = 2;         ///< sub-windows averaged separately (1..8)
+  double rate_hz = 30.0; ///< nominal tracker rate, used where timestamps do not increase
+  /// Travel below this speed (m/s) is drift, not locomotion: the travel block holds
+  /// max(0, travel - travel_dead_zone). 0.15 m/s is the drift a person standing is allowed by
+  /// still_frames() (performer_examples.hpp); real walks travel at 0.2 m/s and more.
+  double travel_dead_zone = 0.15;
+
+  explicit HeadingFeatures(int parts_ = 2, double rate = 30.0) : parts(parts_), rate_hz(rate) {
+    if (parts < 1 || parts > 8) throw Error("HeadingFeatures: parts " + std::to_string(parts) + " not in 1..8");
+    if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw Error("HeadingFeatures: invalid rate");
+  }
+
+  static const char* name() { return "heading"; }
+
+  int dims() const { return parts * (2 * kJoints * 3 + 3 + kJoints + 1); }
+
+  // --- FeatureSet concept (features.hpp): recogniser joint k = TrackerJoint k
+  int dimension() const { return dims(); }
+  int joint_count() const { return kTrackerJointCount; }
+  int frame_joint(int k) const { return k; }
+  std::string joint_name(int k) const { return tracker_joint_name(k); }
+  /// TrackerJoint of dimension d, or -1 for the root terms (yaw rate, vertical velocity).
+  int joint_of(int d) const {
+    const int pj = parts * kJoints * 3;
+    const int sp = 2 * pj + 3 * parts;  // first speed dim
+    if (d >= sp + parts * kJoints) return -1;  // travel
+    if (d >= sp) return joint_of_slot((d - sp) % kJoints);
+    if (d >= 2 * pj) return -1;
+    return joint_of_slot((d % pj) % (kJoints * 3) / 3);
+  }
+  /// Group = feature block (HeadingBlock).
+  int group_of(int d) const { return block_of(d); }
+
+  /// FeatureSet::compute: features of window w into out[0, dims()). Never throws on data: a
+  /// joint untracked in any frame of the window gets NaN dimensions (and is not in the returned
+  /// mask); an untracked root, or fewer than 2 frames, gives all-NaN and returns 0.
+  JointMask compute(const FeatureWindow& w, Scalar* out) const {
+    const int n = w.size();
+    const int D = dims();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    bool root_ok = n >= 2;
+    JointMask valid = (JointMask(1) << kTrackerJointCount) - 1;
+    for (int t = 0; t < n && root_ok; ++t) {
+      if (!w[t].tracked(kRoot)) root_ok = false;
+      for (int j = 0; j < kTrackerJointCount; ++j)
+        if (!w[t].tracked(j)) valid &= ~(JointMask(1) << j);
+    }
+    if (!root_ok) {
+      for (int d = 0; d < D; ++d) out[d] = nan;
+      return 0;
+    }
+    compute_range([&](int i) -> const TrackerFrame& { return w[i]; }, n, rate_hz, out);
+    if (valid != (JointMask(1) << kTrackerJointCount) - 1)
+      for (int d = 0; d < D; ++d) {
+        const int j = joint_of(d);
+        if (j >= 0 && !(valid & (JointMask(1) << j))) out[d] = nan;
+      }
+    return valid;
+  }
+
+  /// Same as compute() at an explicit nominal rate, for a window known to be fully tracked.
+  void compute(const FeatureWindow& w, double rate, double* out) const {
+    const int n = w.size();
+    if (n < 2) throw Error("HeadingFeatures: window holds " + std::to_string(n) + " frames, needs 2");
+    compute_range([&](int i) -> const TrackerFrame& { return w[i]; }, n, rate, out);
+  }
+
+  /// TrackerJoint of the k-th non-root joint slot.
+  static int joint_of_slot(int k) { return k < kRoot ? k : k + 1; }
+
+  /// Block of feature dimension d.
+  int block_of(int d) const {
+    const int pj = parts * kJoints * 3;
+    if (d < pj) return kBlockPosition;
+    if (d < 2 * pj) return kBlockVelocity;
+    if (d < 2 * pj + parts) return kBlockYawRate;
+    if (d < 2 * pj + 2 * parts) return kBlockVertical;
+    if (d < 2 * pj + 3 * parts) return kBlockVerticalSpeed;
+    if (d < 2 * pj + 3 * parts + parts * kJoints) return kBlockSpeed;
+    return kBlockTravel;
+  }
+
+  /// The features of a database clip the performer mimics in place: the travel block zeroed.
+  void in_place_features(double* raw) const {
+    for (int d = dims() - parts; d < dims(); ++d) raw[d] = 0.0;  // the travel block is last
+  }
+
+  /// Body part of feature dimension d (the root terms belong to the torso part).
+  int part_of(int d) const {
+    const int j = joint_of(d);
+    return j < 0 ? kBodyTorso : body_part_of(j);
+  }
+
+  /// Heading yaw (rotation about +Y taking +Z to forward) of one frame; `fallback` when the hip
+  /// and shoulder lines are degenerate (vertical or untracked).
+  static double heading_yaw(const TrackerFrame& f, double fallback = 0.0) {
+    Eigen::Vector3d L = (f.position[kLeftHip] - f.position[kRightHip]) +
+                        (f.position[kLeftShoulder] - f.position[kRightShoulder]);
+    L.y() = 0.0;
+    if (!(L.squaredNorm() > 1e-12) || !L.allFinite()) return fallback;
+    // forward = L x up = (-Lz, 0, Lx); yaw = atan2(fx, fz)
+    return std::atan2(-L.z(), L.x());
+  }
+
+  static double wrap_angle(double a) {
+    constexpr double pi = 3.14159265358979323846;
+    a = std::fmod(a + pi, 2.0 * pi);
+    if (a < 0) a += 2.0 * pi;
+    return a - pi;
+  }
+
+  /// Same over frames[0..n) of any indexable sequence (offline use: a clip's frames).
+  template <class FrameAt>
+  void compute_range(FrameAt&& frame, int n, double rate_hz, double* out) const {
+    const int D = dims();
+    for (int d = 0; d < D; ++d) out[d] = 0.0;
+    const int pj = parts * kJoints * 3;
+    double* pos = out;
+    double* vel = out + pj;
+    double* yaw = out + 2 * pj;
+    double* vert = yaw + parts;
+    double* vspeed = vert + parts;
+    double* speed = vspeed + parts;
+    double* travel = speed + parts * kJoints;
+    const double nominal_dt = rate_hz > 0 ? 1.0 / rate_hz : 1.0 / 30.0;
+
+    // positions: frames 0..n-1 in P runs
+    double prev_yaw = heading_yaw(frame(0));
+    for (int c = 0; c < parts; ++c) {
+      int a, b;
+      run(n, c, a, b);
+      const double inv = 1.0 / (b - a);
+      for (int t = a; t < b; ++t) {
+        const TrackerFrame& f = frame(t);
+        const double psi = heading_yaw(f, prev_yaw);
+        const double cs = std::cos(psi), sn = std::sin(psi);
+        const Eigen::Vector3d& r = f.position[kRoot];
+        for (int k = 0; k < kJoints; ++k) {
+          const Eigen::Vector3d d = f.position[joint_of_slot(k)] - r;
+          double* o = pos + (c * kJoints + k) * 3;
+          // local x = d . L_hat, z = d . F_hat; L_hat = (cos, 0, -sin), F_hat = (sin, 0, cos)
+          o[0] += inv * (cs * d.x() - sn * d.z());
+          o[1] += inv * d.y();
+          o[2] += inv * (sn * d.x() + cs * d.z());
+        }
+      }
+    }
+    // velocities: differences 1..n-1 in P runs
+    const int m = n - 1;
+    for (int c = 0; c < parts; ++c) {
+      int a, b;
+      run(m, c, a, b);
+      const double inv = 1.0 / (b - a);
+      double travel_dt = 0.0;
+      for (int s = a; s < b; ++s) {
+        const TrackerFrame& f0 = frame(s);
+        const TrackerFrame& f1 = frame(s + 1);
+        double dt = f1.time - f0.time;
+        if (!(dt > 1e-6) || !std::isfinite(dt)) dt = nominal_dt;
+        const double psi0 = heading_yaw(f0);
+        const double psi1 = heading_yaw(f1, psi0);
+        const double cs = std::cos(psi1), sn = std::sin(psi1);
+        const Eigen::Vector3d& r0 = f0.position[kRoot];
+        const Eigen::Vector3d& r1 = f1.position[kRoot];
+        for (int k = 0; k < kJoints; ++k) {
+          const int j = joint_of_slot(k);
+          const Eigen::Vector3d v = ((f1.position[j] - r1) - (f0.position[j] - r0)) / dt;
+          double* o = vel + (c * kJoints + k) * 3;
+          speed[c * kJoints + k] += inv * v.norm();
+          o[0] += inv * (cs * v.x() - sn * v.z());
+          o[1] += inv * v.y();
+          o[2] += inv * (sn * v.x() + cs * v.z());
+        }
+        yaw[c] += inv * wrap_angle(psi1 - psi0) / dt;
+        travel_dt += dt;
+        vert[c] += inv * (r1.y() - r0.y()) / dt;
+        vspeed[c] += inv * std::abs(r1.y() - r0.y()) / dt;
+      }
+      // travel: net horizontal root displacement over the run (robust to tracker jitter,
+      // which a mean of per-frame speeds would accumulate)
+      const Eigen::Vector3d dr = frame(b).position[kRoot] - frame(a).position[kRoot];
+      travel[c] = travel_dt > 0 ? std::sqrt(dr.x() * dr.x() + dr.z() * dr.z()) / travel_dt : 0.0;
+      travel[c] = std::max(0.0, travel[c] - travel_dead_zone);
+    }
+  }
+
+  /// Bounds [a, b) of run c of P near-equal runs over m items (never empty when m >= 1).
+  void run(int m, int c, int& a, int& b) const {
+    a = static_cast<int>((static_cast<long long>(c) * m) / parts);
+    b = static_cast<int>((static_cast<long long>(c + 1) * m) / parts);
+    if (a > m - 1) a = m - 1;
+    if (b <= a) b = a + 1;
+  }
+};
+
+}  // namespace puppetry

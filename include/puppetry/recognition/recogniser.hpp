@@ -1,0 +1,743 @@
+// puppetry — Recogniser: the data-driven default intention recogniser (paper Sect. 4.4 / Eq. 5
+// re-read per DESIGN.md item 6): k nearest windows of the whole database in a compact
+// standardised feature space, class-balanced voting for the motion, and DM / HC / MC decided
+// per body part against thresholds calibrated on the training windows themselves.
+#pragma once
+
+#include <puppetry/core/body_parts.hpp>
+#include <puppetry/core/intention.hpp>
+#include <puppetry/core/tracker_frame.hpp>
+#include <puppetry/recognition/feature_window.hpp>
+#include <puppetry/recognition/heading_features.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+namespace puppetry {
+
+/// Parameters of the default recogniser. Defaults are the measured best on the CMU clips
+/// (docs/readme/35-reproducing-the-paper.md says how each was measured).
+struct RecogniserConfig {
+  double window_ms = 512.0;    ///< window length (the lever that mattered most)
+  int parts = 1;               ///< HeadingFeatures sub-windows
+  double root_weight = 10.0;   ///< weight of the yaw-rate and vertical-velocity blocks
+  double vspeed_weight = 10.0; ///< weight of the vertical-speed block (mean |v_y| of the root)
+  double speed_weight = 2.0;   ///< weight of the per-joint speed block (paper Eq. 2 magnitudes)
+  /// Weight of the root travel-speed block (HeadingFeatures kBlockTravel: the horizontal root
+  /// displacement over the window / its duration). 0 = off, the default: the CMU path and a
+  /// performer who only mimics locomotion in place do not use it (CMU walks travel at ~1.3 m/s,
+  /// mimicry on the spot does not travel). performer_recogniser_config() (performer_examples.hpp)
+  /// turns it on for training sets that hold tracker examples recorded the way the performer
+  /// moves (real walks travel, jogging on the spot does not): docs/readme/80-performer-space.md.
+  double travel_weight = 0.0;
+  bool per_block_scale = true; ///< one standard deviation per feature block (else per dimension)
+  int pca_dims = 16;           ///< PCA dimensions of the search space (<= 0: none)
+  int k = 9;                   ///< neighbours voting
+  double balance = 0.5;        ///< vote weight (n_max / n_class)^balance; 0 = plain majority
+  int part_candidates = 8;     ///< nearest windows of the recognised motion the body parts are compared with
+  double percentile = 0.75;    ///< HC threshold = this quantile of calibration per-part distances (0.90 with the whole-window rule)
+  double dm_percentile = 0.99; ///< DM threshold (a part counts towards DM beyond it), a looser quantile
+  double slack = 1.0;          ///< thresholds multiplied by this
+  /// Body parts HC may hand to the performer. Head and torso (the torso part holds the root's
+  /// yaw-rate and vertical terms) differ most between subjects, so by default they only count
+  /// towards DM: measured on CMU subject-LOO they were "out" in ~10 % of genuine windows.
+  BodyPartMask hc_parts = BodyPartMask((1u << kBodyLeftArm) | (1u << kBodyRightArm) | (1u << kBodyLeftLeg) | (1u << kBodyRightLeg));
+  int dm_out_parts = 4;        ///< DM when at least this many of the 6 body parts are out of threshold
+  /// Calibration neighbours come from another subject (when the motion has two in training),
+  /// else another clip, else a non-overlapping window of the same clip.
+  enum Calibrate { kAcrossSubject = 0, kAcrossClip = 1, kAcrossWindow = 2 } calibrate = kAcrossSubject;
+  int max_calibration_windows = 3000;  ///< calibration subsample (evenly strided)
+  /// Per-part thresholds relative to each matched window's own spread (its distance to the
+  /// nearest windows of its motion from another subject), rather than one per motion and part.
+  bool local_scale = false;
+  int search_every = 1;        ///< search every n-th frame (1 = every frame); in between the last result holds
+  /// Per-part candidates chosen by the rest of the body (0 = off: every part is compared with the
+  /// motion's `part_candidates` nearest whole windows). When > 0, among the recognised motion's
+  /// `part_pool` nearest windows each body part is compared with the `part_candidates` nearest
+  /// over the *other* parts' dimensions: a performer-driven limb cannot choose its own
+  /// candidates, and the phase of the rest of the body decides which windows it has to match.
+  /// Calibration (train_recogniser, calibrate_performer_thresholds) uses the same rule.
+  int part_pool = 32;
+  /// Sub-windows of the features the body parts are compared over (1 = the search features).
+  /// With n > 1 each part is compared over HeadingFeatures(n) (its joints' mean positions,
+  /// velocities and speeds in n consecutive sub-windows, standardised like the search features,
+  /// no PCA), so a limb's phase within the window counts; the motion search keeps `parts`.
+  int part_subwindows = 5;
+  /// Motion vote robust to one performer-driven limb: when a limb of `hc_parts` is out of its
+  /// threshold, the motion is voted again by the k nearest windows over the dimensions without
+  /// that limb (RecogniserModel::Y_without), and that motion is kept when it leaves no more parts
+  /// out of threshold than the first vote.
+  bool robust_vote = false;
+
+  /// The part rule of the first release (parts compared over the search features with the
+  /// motion's nearest whole windows, HC at the 90th percentile): the measured best where the
+  /// training set holds tracker examples (performer_recogniser_config(), puppetry-puppet with
+  /// examples). On CMU the default part rule above is better in every measured figure.
+  RecogniserConfig& whole_window_parts() {
+    part_subwindows = 1;
+    part_pool = 0;
+    percentile = 0.90;
+    return *this;
+  }
+
+  void validate() const {
+    if (!(window_ms > 0) || !std::isfinite(window_ms)) throw Error("RecogniserConfig: window_ms must be > 0");
+    if (parts < 1 || parts > 8) throw Error("RecogniserConfig: parts must be in 1..8");
+    if (k < 1 || k > 64) throw Error("RecogniserConfig: k must be in 1..64");
+    if (part_candidates < 1 || part_candidates > 64) throw Error("RecogniserConfig: part_candidates must be in 1..64");
+    if (!(percentile > 0 && percentile <= 1)) throw Error("RecogniserConfig: percentile must be in (0, 1]");
+    if (!(dm_percentile > 0 && dm_percentile <= 1)) throw Error("RecogniserConfig: dm_percentile must be in (0, 1]");
+    if (!(slack > 0)) throw Error("RecogniserConfig: slack must be > 0");
+    if (dm_out_parts < 1 || dm_out_parts > kBodyPartCount + 1) throw Error("RecogniserConfig: dm_out_parts must be in 1..7");
+    if (search_every < 1) throw Error("RecogniserConfig: search_every must be >= 1");
+    if (!(root_weight >= 0) || !std::isfinite(root_weight)) throw Error("RecogniserConfig: root_weight must be >= 0");
+    if (!(travel_weight >= 0) || !std::isfinite(travel_weight)) throw Error("RecogniserConfig: travel_weight must be >= 0");
+    if (part_pool < 0 || part_pool > 256) throw Error("RecogniserConfig: part_pool must be in 0..256");
+    if (part_subwindows < 1 || part_subwindows > 8) throw Error("RecogniserConfig: part_subwindows must be in 1..8");
+  }
+};
+
+/// What training produced: the search space, the training windows sorted by motion, and the
+/// per-motion, per-body-part thresholds. Built offline by train_recogniser().
+struct RecogniserModel {
+  RecogniserConfig config;
+  std::vector<std::string> motions;
+  HeadingFeatures features{2};
+  double rate = 30.0;
+  int window_frames = 0;
+  FeatureSpace space;
+  Eigen::MatrixXf Y;      ///< projected training windows, out_dims x n (sorted by motion)
+  Eigen::MatrixXf Z;      ///< standardised training windows, in_dims x n (for per-part distances)
+  Eigen::VectorXf ynorm;  ///< squared norms of Y's columns
+  std::vector<int> label, clip, db_window;
+  std::vector<float> time;
+  std::vector<int> class_begin, class_end;  ///< column range of each motion in Y / Z
+  std::vector<double> vote_weight;          ///< per motion
+  Eigen::MatrixXd threshold;                ///< motions x kBodyPartCount (squared distance, or ratio with local_scale): HC
+  Eigen::MatrixXd dm_threshold;             ///< the same at dm_percentile: parts beyond it count towards DM
+  Eigen::MatrixXd local;                    ///< kBodyPartCount x n: each window's local part scale (local_scale)
+  std::vector<std::vector<int>> part_dims;  ///< per body part, its dims in Z (in Zp's rows with separate part features)
+  std::vector<std::string> clip_names;
+  /// robust_vote: per body part p, the training windows projected with p's dims zeroed
+  /// (out_dims x n), and their squared norms.
+  std::vector<Eigen::MatrixXf> Y_without;
+  std::vector<Eigen::VectorXf> ynorm_without;
+  /// part_subwindows > 1: the features the body parts are compared over, their standardisation
+  /// and the standardised training windows (dims x n). Else empty: parts use Z.
+  /// Zp's rows are the standardised part features permuted so that each body part's dims are
+  /// contiguous: row r holds dim part_perm[r]; part p is rows [part_begin[p], part_begin[p + 1]).
+  HeadingFeatures part_features{1};
+  FeatureSpace part_space;
+  Eigen::MatrixXf Zp;
+  std::vector<int> part_perm;
+  std::array<int, kBodyPartCount + 1> part_begin{};
+
+  /// Standardised, permuted part features of raw part features (part_features layout) into
+  /// out[part_space.in_dims]; `tmp` holds as many floats. No allocation.
+  void standardise_parts(const double* raw, float* tmp, float* out) const {
+    part_space.standardise(raw, tmp);
+    for (int r = 0; r < part_space.in_dims; ++r) out[r] = tmp[part_perm[static_cast<std::size_t>(r)]];
+  }
+
+  int size() const { return static_cast<int>(label.size()); }
+  /// True when the body parts are compared over their own features (part_subwindows > 1).
+  bool separate_part_features() const { return Zp.size() > 0; }
+  /// Standardised part features of training column i.
+  const float* part_z(int i) const { return separate_part_features() ? Zp.col(i).data() : Z.col(i).data(); }
+  /// Candidates the per-part distances are taken over: the motion's `pool_size()` nearest windows.
+  int pool_size() const { return std::max(config.part_candidates, config.part_pool); }
+
+  /// Per-part distances of standardised z to the candidate columns cand[0..n) (ascending
+  /// whole-window distance) by the configured rule into out[kBodyPartCount]: with part_pool = 0
+  /// the minimum over the first part_candidates; else, per part, the minimum over the
+  /// part_candidates candidates nearest over the other parts. `scratch` holds n * (kBodyPartCount
+  /// + 2) doubles. `scaled`: divide by each candidate's local scale (local_scale). No allocation.
+  void part_distances_to(const float* z, const int* cand, int n, double* scratch, bool scaled, double* out) const {
+    const int K = std::min(n, config.part_candidates);
+    if (config.part_pool <= 0 || n <= K) {
+      for (int p = 0; p < kBodyPartCount; ++p) {
+        double best = std::numeric_limits<double>::infinity();
+        for (int a = 0; a < K; ++a) {
+          const double d = part_distance(p, z, cand[a]);
+          best = std::min(best, scaled ? d / local(p, cand[a]) : d);
+        }
+        out[p] = best;
+      }
+      return;
+    }
+    double* pd = scratch;                              // n x kBodyPartCount
+    double* total = scratch + n * kBodyPartCount;      // n
+    double* sel = total + n;                           // K rest distances (selection)
+    for (int a = 0; a < n; ++a) {
+      double t = 0;
+      for (int p = 0; p < kBodyPartCount; ++p) t += (pd[a * kBodyPartCount + p] = part_distance(p, z, cand[a]));
+      total[a] = t;
+    }
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      // the K candidates nearest over the other parts; keep their part-p distances alongside
+      int found = 0;
+      double selv[64];
+      for (int a = 0; a < n; ++a) {
+        const double rest = total[a] - pd[a * kBodyPartCount + p];
+        const double v = scaled ? pd[a * kBodyPartCount + p] / local(p, cand[a]) : pd[a * kBodyPartCount + p];
+        if (found < K) {
+          int q = found++;
+          while (q > 0 && sel[q - 1] > rest) { sel[q] = sel[q - 1]; selv[q] = selv[q - 1]; --q; }
+          sel[q] = rest; selv[q] = v;
+        } else if (rest < sel[K - 1]) {
+          int q = K - 1;
+          while (q > 0 && sel[q - 1] > rest) { sel[q] = sel[q - 1]; selv[q] = selv[q - 1]; --q; }
+          sel[q] = rest; selv[q] = v;
+        }
+      }
+      double best = std::numeric_limits<double>::infinity();
+      for (int q = 0; q < found; ++q) best = std::min(best, selv[q]);
+      out[p] = best;
+    }
+  }
+  /// Squared distance over body part p between standardised part features z and column i
+  /// (of Zp with separate part features, else of Z).
+  double part_distance(int p, const float* z, int i) const {
+    const float* col = part_z(i);
+    if (separate_part_features()) {
+      const int b = part_begin[static_cast<std::size_t>(p)], len = part_begin[static_cast<std::size_t>(p) + 1] - b;
+      return static_cast<double>((Eigen::Map<const Eigen::VectorXf>(z + b, len) - Eigen::Map<const Eigen::VectorXf>(col + b, len)).squaredNorm());
+    }
+    double s = 0;
+    for (int d : part_dims[static_cast<std::size_t>(p)]) {
+      const double t = double(z[d]) - col[d];
+      s += t * t;
+    }
+    return s;
+  }
+  int motion_count() const { return static_cast<int>(motions.size()); }
+};
+
+/// Exact brute-force k-nearest search over the model's columns, cache-friendly (one GEMV over
+/// a contiguous float matrix, then a partial selection). No allocation after construction.
+struct BruteForceSearch {
+  const RecogniserModel* m = nullptr;
+  Eigen::VectorXf dist;
+
+  BruteForceSearch() = default;
+  explicit BruteForceSearch(const RecogniserModel& model) : m(&model), dist(model.size()) {}
+
+  static const char* name() { return "brute"; }
+
+  /// The `k` nearest columns in [begin, end) to q (squared distances, ascending); returns how many.
+  int knn(const float* q, int k, int begin, int end, int* idx, float* d) {
+    const int n = end - begin;
+    if (n <= 0) return 0;
+    const int d_in = static_cast<int>(m->Y.rows());
+    Eigen::Map<const Eigen::VectorXf> Q(q, d_in);
+    auto seg = dist.segment(begin, n);
+    seg.noalias() = m->Y.middleCols(begin, n).transpose() * Q;
+    const float qn = Q.squaredNorm();
+    int found = 0;
+    for (int i = 0; i < n; ++i) {
+      float v = m->ynorm[begin + i] - 2.0f * seg[i] + qn;
+      if (v < 0) v = 0;
+      if (found < k) {
+        int p = found++;
+        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+        d[p] = v;
+        idx[p] = begin + i;
+      } else if (v < d[k - 1]) {
+        int p = k - 1;
+        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+        d[p] = v;
+        idx[p] = begin + i;
+      }
+    }
+    return found;
+  }
+};
+
+namespace detail {
+inline double quantile(std::vector<double>& v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::infinity();
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t a = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t b = std::min(v.size() - 1, a + 1);
+  return v[a] + (pos - a) * (v[b] - v[a]);
+}
+}  // namespace detail
+
+/// Trains the default recogniser on the windows `train` of `db` (labels >= 0 only; others are
+/// ignored): fits the FeatureSpace, stores the windows sorted by motion, and calibrates the
+/// per-part thresholds (for each calibration window, the per-part distance to the nearest of its
+/// motion's `part_candidates` nearest windows from another subject / clip / window; threshold =
+/// `percentile` quantile x slack). Offline: allocates.
+inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& db, const std::vector<int>& train,
+                                        const RecogniserConfig& cfg) {
+  cfg.validate();
+  if (db.features.parts != cfg.parts)
+    throw Error("train_recogniser: database features have " + std::to_string(db.features.parts) +
+                " parts, config " + std::to_string(cfg.parts));
+  RecogniserModel M;
+  M.config = cfg;
+  M.motions = db.motions;
+  M.features = db.features;
+  M.rate = db.rate;
+  M.window_frames = db.window_frames;
+  for (const auto& c : db.clips) M.clip_names.push_back(c.name);
+  const int I = static_cast<int>(db.motions.size());
+  std::vector<int> cols;
+  for (int w : train)
+    if (db.windows[static_cast<std::size_t>(w)].label >= 0) cols.push_back(w);
+  if (cols.empty()) throw Error("train_recogniser: no labelled training windows");
+  std::stable_sort(cols.begin(), cols.end(), [&](int a, int b) {
+    return db.windows[static_cast<std::size_t>(a)].label < db.windows[static_cast<std::size_t>(b)].label;
+  });
+  const int D = db.features.dims();
+  std::vector<int> block_of(static_cast<std::size_t>(D));
+  for (int d = 0; d < D; ++d) block_of[d] = db.features.block_of(d);
+  std::vector<double> w = {1.0, 1.0, cfg.root_weight, cfg.root_weight, cfg.vspeed_weight, cfg.speed_weight, cfg.travel_weight};
+  M.space.fit(db.raw, cols, block_of, w, cfg.per_block_scale, cfg.pca_dims);
+  const int n = static_cast<int>(cols.size());
+  M.Z.resize(D, n);
+  M.Y.resize(M.space.out_dims, n);
+  M.class_begin.assign(static_cast<std::size_t>(I), 0);
+  M.class_end.assign(static_cast<std::size_t>(I), 0);
+  std::vector<int> subj(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const WindowInfo& wi = db.windows[static_cast<std::size_t>(cols[i])];
+    M.space.standardise(db.raw.col(cols[i]).data(), M.Z.col(i).data());
+    M.space.project(M.Z.col(i).data(), M.Y.col(i).data());
+    M.label.push_back(wi.label);
+    M.clip.push_back(wi.clip);
+    M.db_window.push_back(cols[i]);
+    M.time.push_back(static_cast<float>(wi.time));
+    subj[i] = wi.subject;
+  }
+  for (int c = 0; c < I; ++c) {
+    M.class_begin[c] = static_cast<int>(std::lower_bound(M.label.begin(), M.label.end(), c) - M.label.begin());
+    M.class_end[c] = static_cast<int>(std::upper_bound(M.label.begin(), M.label.end(), c) - M.label.begin());
+  }
+  M.ynorm = M.Y.colwise().squaredNorm().transpose();
+  int nmax = 1;
+  for (int c = 0; c < I; ++c) nmax = std::max(nmax, M.class_end[c] - M.class_begin[c]);
+  M.vote_weight.assign(static_cast<std::size_t>(I), 0.0);
+  for (int c = 0; c < I; ++c) {
+    const int nc = M.class_end[c] - M.class_begin[c];
+    M.vote_weight[c] = nc > 0 ? std::pow(double(nmax) / nc, cfg.balance) : 0.0;
+  }
+  M.part_dims.assign(kBodyPartCount, {});
+  if (cfg.part_subwindows > 1) {
+    // the part features of every training window, from the clips' frames
+    M.part_features = HeadingFeatures(cfg.part_subwindows, db.rate);
+    const int Dp = M.part_features.dims();
+    Eigen::MatrixXd rawp(Dp, n);
+    for (int i = 0; i < n; ++i) {
+      const WindowInfo& wi = db.windows[static_cast<std::size_t>(cols[i])];
+      const DatabaseClip& clip = db.clips[static_cast<std::size_t>(wi.clip)];
+      M.part_features.compute_range([&](int t) -> const TrackerFrame& { return clip.frames[static_cast<std::size_t>(wi.first + t)]; },
+                                    wi.last - wi.first + 1, db.rate, rawp.col(i).data());
+      if (clip.in_place) M.part_features.in_place_features(rawp.col(i).data());
+    }
+    std::vector<int> all(static_cast<std::size_t>(n)), pblock(static_cast<std::size_t>(Dp));
+    std::iota(all.begin(), all.end(), 0);
+    for (int d = 0; d < Dp; ++d) pblock[d] = M.part_features.block_of(d);
+    M.part_space.fit(rawp, all, pblock, w, cfg.per_block_scale, 0);
+    M.part_perm.resize(static_cast<std::size_t>(Dp));
+    std::iota(M.part_perm.begin(), M.part_perm.end(), 0);
+    std::stable_sort(M.part_perm.begin(), M.part_perm.end(),
+                     [&](int a, int b) { return M.part_features.part_of(a) < M.part_features.part_of(b); });
+    for (int r = 0; r < Dp; ++r) M.part_dims[static_cast<std::size_t>(M.part_features.part_of(M.part_perm[static_cast<std::size_t>(r)]))].push_back(r);
+    M.part_begin[0] = 0;
+    for (int p = 0; p < kBodyPartCount; ++p)
+      M.part_begin[static_cast<std::size_t>(p) + 1] = M.part_begin[static_cast<std::size_t>(p)] + static_cast<int>(M.part_dims[static_cast<std::size_t>(p)].size());
+    M.Zp.resize(Dp, n);
+    std::vector<float> tmp(static_cast<std::size_t>(Dp));
+    for (int i = 0; i < n; ++i) M.standardise_parts(rawp.col(i).data(), tmp.data(), M.Zp.col(i).data());
+  } else {
+    for (int d = 0; d < D; ++d) M.part_dims[static_cast<std::size_t>(db.features.part_of(d))].push_back(d);
+  }
+
+  // --- calibration of the per-part thresholds
+  M.threshold = Eigen::MatrixXd::Constant(I, kBodyPartCount, std::numeric_limits<double>::infinity());
+  M.dm_threshold = M.threshold;
+  M.local = Eigen::MatrixXd::Ones(kBodyPartCount, n);
+  const int stride = std::max(1, (n + cfg.max_calibration_windows - 1) / cfg.max_calibration_windows);
+  Eigen::VectorXf dist;
+  const int pool = M.pool_size();
+  std::vector<int> cand_i(static_cast<std::size_t>(pool));
+  std::vector<float> cand_d(static_cast<std::size_t>(pool));
+  std::vector<double> scratch(static_cast<std::size_t>(pool * (kBodyPartCount + 2)));
+  double pdist[kBodyPartCount];
+  for (int c = 0; c < I; ++c) {
+    const int b = M.class_begin[c], e = M.class_end[c];
+    if (e <= b) continue;
+    std::vector<int> subjects_c, clips_c;
+    for (int i = b; i < e; ++i) {
+      if (std::find(subjects_c.begin(), subjects_c.end(), subj[i]) == subjects_c.end()) subjects_c.push_back(subj[i]);
+      if (std::find(clips_c.begin(), clips_c.end(), M.clip[i]) == clips_c.end()) clips_c.push_back(M.clip[i]);
+    }
+    int level = cfg.calibrate;
+    if (level == RecogniserConfig::kAcrossSubject && subjects_c.size() < 2) level = RecogniserConfig::kAcrossClip;
+    if (level == RecogniserConfig::kAcrossClip && clips_c.size() < 2) level = RecogniserConfig::kAcrossWindow;
+    std::vector<std::vector<double>> samples(kBodyPartCount);
+    const int step = cfg.local_scale ? 1 : stride;
+    std::vector<std::vector<int>> cands(static_cast<std::size_t>(e - b));
+    std::vector<std::array<double, kBodyPartCount>> part_d;  // per candidate
+    dist.resize(e - b);
+    for (int i = b; i < e; i += step) {
+      const auto yi = M.Y.col(i);
+      dist = (M.Y.middleCols(b, e - b).colwise() - yi).colwise().squaredNorm().transpose();
+      for (int j = b; j < e; ++j) {
+        bool excluded;
+        if (level == RecogniserConfig::kAcrossSubject) excluded = subj[j] == subj[i];
+        else if (level == RecogniserConfig::kAcrossClip) excluded = M.clip[j] == M.clip[i];
+        else excluded = db.overlap(M.db_window[i], M.db_window[j]);
+        if (excluded) dist[j - b] = std::numeric_limits<float>::infinity();
+      }
+      int found = 0;
+      for (int j = 0; j < e - b; ++j) {
+        const float v = dist[j];
+        if (!std::isfinite(v)) continue;
+        if (found < pool) {
+          int p = found++;
+          while (p > 0 && cand_d[p - 1] > v) { cand_d[p] = cand_d[p - 1]; cand_i[p] = cand_i[p - 1]; --p; }
+          cand_d[p] = v; cand_i[p] = b + j;
+        } else if (v < cand_d[found - 1]) {
+          int p = found - 1;
+          while (p > 0 && cand_d[p - 1] > v) { cand_d[p] = cand_d[p - 1]; cand_i[p] = cand_i[p - 1]; --p; }
+          cand_d[p] = v; cand_i[p] = b + j;
+        }
+      }
+      if (found == 0) continue;
+      cands[static_cast<std::size_t>(i - b)].assign(cand_i.begin(), cand_i.begin() + found);
+      M.part_distances_to(M.part_z(i), cand_i.data(), found, scratch.data(), false, pdist);
+      for (int p = 0; p < kBodyPartCount; ++p) {
+        M.local(p, i) = pdist[p];
+        if (!cfg.local_scale && (i - b) % stride == 0) samples[p].push_back(pdist[p]);
+      }
+    }
+    if (cfg.local_scale) {
+      // local scale of every window: its own cross-subject part distance, floored at the
+      // motion's 20th percentile; the threshold is a quantile of distance / local scale.
+      for (int p = 0; p < kBodyPartCount; ++p) {
+        std::vector<double> v;
+        for (int i = b; i < e; ++i)
+          if (!cands[static_cast<std::size_t>(i - b)].empty()) v.push_back(M.local(p, i));
+        const double floor_p = std::max(1e-9, detail::quantile(v, 0.2));
+        for (int i = b; i < e; ++i) M.local(p, i) = std::max(floor_p, cands[static_cast<std::size_t>(i - b)].empty() ? floor_p : M.local(p, i));
+      }
+      for (int i = b; i < e; i += stride) {
+        const auto& ci = cands[static_cast<std::size_t>(i - b)];
+        if (ci.empty()) continue;
+        M.part_distances_to(M.part_z(i), ci.data(), static_cast<int>(ci.size()), scratch.data(), true, pdist);
+        for (int p = 0; p < kBodyPartCount; ++p) samples[p].push_back(pdist[p]);
+      }
+    }
+    for (int p = 0; p < kBodyPartCount; ++p)
+      if (!samples[p].empty()) {
+        M.threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.percentile);
+        M.dm_threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.dm_percentile);
+      }
+  }
+  if (cfg.robust_vote) {
+    M.Y_without.assign(kBodyPartCount, Eigen::MatrixXf(M.space.out_dims, n));
+    M.ynorm_without.assign(kBodyPartCount, Eigen::VectorXf(n));
+    std::vector<float> zc(static_cast<std::size_t>(D));
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      for (int i = 0; i < n; ++i) {
+        std::copy(M.Z.col(i).data(), M.Z.col(i).data() + D, zc.begin());
+        for (int d = 0; d < D; ++d)
+          if (db.features.part_of(d) == p) zc[static_cast<std::size_t>(d)] = 0.0f;
+        M.space.project(zc.data(), M.Y_without[static_cast<std::size_t>(p)].col(i).data());
+      }
+      M.ynorm_without[static_cast<std::size_t>(p)] = M.Y_without[static_cast<std::size_t>(p)].colwise().squaredNorm().transpose();
+    }
+  }
+  // Motions without calibration samples borrow the loosest threshold of the others.
+  for (int p = 0; p < kBodyPartCount; ++p) {
+    double loosest = 0;
+    for (int c = 0; c < I; ++c)
+      if (std::isfinite(M.threshold(c, p))) loosest = std::max(loosest, M.threshold(c, p));
+    for (int c = 0; c < I; ++c)
+      if (!std::isfinite(M.threshold(c, p))) M.threshold(c, p) = loosest > 0 ? loosest : 1e30;
+    double loosest_dm = 0;
+    for (int c = 0; c < I; ++c)
+      if (std::isfinite(M.dm_threshold(c, p))) loosest_dm = std::max(loosest_dm, M.dm_threshold(c, p));
+    for (int c = 0; c < I; ++c)
+      if (!std::isfinite(M.dm_threshold(c, p))) M.dm_threshold(c, p) = loosest_dm > 0 ? loosest_dm : 1e30;
+  }
+  return M;
+}
+
+/// The default recogniser (runtime). Push TrackerFrames (the 15 TrackerJoints, already
+/// retargeted / normalised), get an Intention. Allocation-free per frame after construction.
+/// `Search` provides knn(q, k, begin, end, idx, dist) over the model's columns (BruteForceSearch;
+/// see flann_recogniser_search.hpp for FLANN).
+template <class Search = BruteForceSearch>
+class Recogniser {
+ public:
+  explicit Recogniser(std::shared_ptr<const RecogniserModel> model)
+      : model_(checked(std::move(model))), window_(model_->window_frames), search_(*model_) {
+    const int D = model_->features.dims();
+    raw_.resize(D);
+    z_.resize(D);
+    y_.resize(model_->space.out_dims);
+    const int cap = std::max(64, model_->pool_size());
+    idx_.resize(static_cast<std::size_t>(cap));
+    dst_.resize(static_cast<std::size_t>(cap));
+    scratch_.resize(static_cast<std::size_t>(cap * (kBodyPartCount + 2)));
+    zw_.resize(D);
+    rawp_.resize(static_cast<std::size_t>(model_->separate_part_features() ? model_->part_space.in_dims : 0));
+    zp_.resize(rawp_.size());
+    zp_tmp_.resize(rawp_.size());
+    yw_.resize(model_->space.out_dims);
+    kdist_.resize(model_->size());
+    votes_.resize(static_cast<std::size_t>(model_->motion_count()));
+    last_good_.fill(Eigen::Vector3d::Zero());
+    ever_good_.fill(false);
+  }
+
+  const RecogniserModel& model() const { return *model_; }
+  const Intention& intention() const { return intention_; }
+  int window_frames() const { return window_.capacity(); }
+
+  /// Forgets the window (after a tracking gap or a change of performer).
+  void reset() {
+    window_.clear();
+    frame_counter_ = 0;
+    intention_ = Intention{};
+  }
+
+  /// Adds one frame and returns the intention for the window ending at it. Untracked or
+  /// non-finite joints hold their last tracked position; until the window is full, or while a
+  /// joint has never been tracked, the intention is DM.
+  const Intention& push(const TrackerFrame& in) {
+    frame_ = in;
+    frame_.joint_count = kTrackerJointCount;
+    bool complete = true;
+    for (int j = 0; j < kTrackerJointCount; ++j) {
+      if (in.tracked(j)) {
+        last_good_[j] = in.position[j];
+        ever_good_[j] = true;
+      } else if (ever_good_[j]) {
+        frame_.position[j] = last_good_[j];
+      } else {
+        frame_.position[j] = Eigen::Vector3d::Zero();
+        complete = false;
+      }
+    }
+    if (!std::isfinite(frame_.time)) frame_.time = window_.empty() ? 0.0 : window_.newest().time + 1.0 / model_->rate;
+    const double dt = window_.empty() ? 0.0 : frame_.time - window_.newest().time;
+    window_.push(frame_);
+    if (!complete || !window_.full()) {
+      intention_ = Intention{};
+      frame_counter_ = 0;
+      return intention_;
+    }
+    if (frame_counter_++ % model_->config.search_every != 0) {
+      if (intention_.clip >= 0 && dt > 0) intention_.clip_time += dt;
+      return intention_;
+    }
+    model_->features.compute(window_, model_->rate, raw_.data());
+    if (model_->separate_part_features()) model_->part_features.compute(window_, model_->rate, rawp_.data());
+    recognise(raw_.data(), rawp_.data(), intention_);
+    return intention_;
+  }
+
+  /// Recognises one window's raw feature vector (HeadingFeatures layout). No allocation. With
+  /// separate part features (config.part_subwindows > 1) use the overload that takes them;
+  /// here the intention is then DM (the parts have nothing to be compared over).
+  void recognise(const double* raw, Intention& out) { recognise(raw, nullptr, out); }
+
+  /// Same, with the window's part features (model().part_features layout; ignored, and may be
+  /// null, when the model compares parts over the search features). No allocation.
+  void recognise(const double* raw, const double* part_raw, Intention& out) {
+    const RecogniserModel& M = *model_;
+    out = Intention{};
+    for (int d = 0; d < M.space.in_dims; ++d)
+      if (!std::isfinite(raw[d])) return;  // DM: nothing can be matched
+    if (M.separate_part_features()) {
+      if (!part_raw) return;
+      for (int d = 0; d < M.part_space.in_dims; ++d)
+        if (!std::isfinite(part_raw[d])) return;
+      M.standardise_parts(part_raw, zp_tmp_.data(), zp_.data());
+    }
+    M.space.standardise(raw, z_.data());
+    M.space.project(z_.data(), y_.data());
+    const int k = std::min(M.config.k, 64);
+    const int found = search_.knn(y_.data(), k, 0, M.size(), idx_.data(), dst_.data());
+    if (found == 0) return;
+    int motion = vote(found);
+    // per-part distances to the motion's nearest windows
+    int kc = parts_for(motion);
+    if (kc == 0) return;
+    BodyPartMask out_parts = 0;
+    int out_count = 0;
+    classify_parts(motion, kc, out_parts, out_count);
+    if (M.config.robust_vote && !M.Y_without.empty()) {
+      // the limb furthest out of threshold, if any: vote again without it
+      int worst = -1;
+      double worst_ratio = 1.0;
+      for (int p = 0; p < kBodyPartCount; ++p)
+        if ((M.config.hc_parts & (1u << p)) && part_distance_[p] > worst_ratio * M.threshold(motion, p)) {
+          worst = p;
+          worst_ratio = part_distance_[p] / M.threshold(motion, p);
+        }
+      if (worst >= 0) {
+        const auto& Yw = M.Y_without[static_cast<std::size_t>(worst)];
+        std::copy(z_.begin(), z_.end(), zw_.begin());
+        for (int d = 0; d < M.space.in_dims; ++d)
+          if (M.features.part_of(d) == worst) zw_[static_cast<std::size_t>(d)] = 0.0f;
+        M.space.project(zw_.data(), yw_.data());
+        const int f2 = detail_knn(Yw, M.ynorm_without[static_cast<std::size_t>(worst)], yw_.data(), k, 0, M.size());
+        const int m2 = vote(f2);
+        if (m2 != motion) {
+          double saved[kBodyPartCount];
+          std::copy(part_distance_, part_distance_ + kBodyPartCount, saved);
+          const int kc2 = parts_for(m2);
+          BodyPartMask out2 = 0;
+          int count2 = 0;
+          if (kc2 > 0) classify_parts(m2, kc2, out2, count2);
+          if (kc2 > 0 && parts_in(out2) <= parts_in(out_parts)) {
+            motion = m2;
+            out_parts = out2;
+            out_count = count2;
+            kc = kc2;
+          } else {
+            std::copy(saved, saved + kBodyPartCount, part_distance_);
+            kc = parts_for(motion);  // restores idx_ / dst_ of the first vote's candidates
+          }
+        }
+      }
+    }
+    out.motion = motion;
+    out.clip = M.clip[idx_[0]];
+    out.clip_time = M.time[idx_[0]];
+    out.distance = std::sqrt(static_cast<double>(dst_[0]));
+    if (out_count >= M.config.dm_out_parts) {
+      out.mode = Mode::DM;
+      out.motion = -1;
+      out.user_parts = kAllBodyParts;
+      out.g_u = (JointMask(1) << kTrackerJointCount) - 1;
+      out.g_mc = 0;
+      out.combination = 0;
+      return;
+    }
+    out_parts &= M.config.hc_parts;
+    JointMask gu = 0;
+    for (int p = 0; p < kBodyPartCount; ++p)
+      if (out_parts & (1u << p)) gu |= body_part_joints(p);
+    out.g_u = gu;
+    out.g_mc = ((JointMask(1) << kTrackerJointCount) - 1) & ~gu;
+    out.user_parts = out_parts;
+    out.mode = out_parts ? Mode::HC : Mode::MC;
+    // Index in the body-part combination table: 0 = DM, then per motion the 63 non-empty
+    // subsets of clip-driven parts (nu * 2^6 - (nu - 1) entries; cf. paper Sect. 4.3).
+    const unsigned mc_parts = kAllBodyParts & ~out_parts;
+    out.combination = 1 + motion * 63 + static_cast<int>(mc_parts) - 1;
+  }
+
+  /// Per-part squared distances of the last recognised window (diagnostics).
+  const double* part_distances() const { return part_distance_; }
+
+ private:
+  static std::shared_ptr<const RecogniserModel> checked(std::shared_ptr<const RecogniserModel> m) {
+    if (!m) throw Error("Recogniser: no model");
+    if (m->size() == 0) throw Error("Recogniser: model has no windows");
+    if (m->window_frames < 2) throw Error("Recogniser: model window of " + std::to_string(m->window_frames) + " frames");
+    return m;
+  }
+  static int parts_in(BodyPartMask m) {
+    int c = 0;
+    for (int p = 0; p < kBodyPartCount; ++p) c += (m >> p) & 1u;
+    return c;
+  }
+  /// Class-balanced vote over the `found` neighbours in idx_ (ties: the motion met first).
+  int vote(int found) {
+    const RecogniserModel& M = *model_;
+    std::fill(votes_.begin(), votes_.end(), 0.0);
+    for (int a = 0; a < found; ++a) votes_[static_cast<std::size_t>(M.label[idx_[a]])] += M.vote_weight[M.label[idx_[a]]];
+    int motion = 0;
+    for (int c = 1; c < M.motion_count(); ++c)
+      if (votes_[c] > votes_[motion] || (votes_[c] == votes_[motion] && first_of(c, found) < first_of(motion, found)))
+        motion = c;
+    return motion;
+  }
+  /// The motion's pool_size() nearest windows to y_ into idx_ / dst_; returns how many.
+  int parts_for(int motion) {
+    const RecogniserModel& M = *model_;
+    return search_.knn(y_.data(), M.pool_size(), M.class_begin[motion], M.class_end[motion], idx_.data(), dst_.data());
+  }
+  /// Per-part distances of z_ to the candidates in idx_ (after parts_for) into part_distance_,
+  /// and the parts beyond the HC / DM thresholds of `motion`.
+  void classify_parts(int motion, int kc, BodyPartMask& out_parts, int& out_count) {
+    const RecogniserModel& M = *model_;
+    M.part_distances_to(M.separate_part_features() ? zp_.data() : z_.data(), idx_.data(), kc, scratch_.data(), M.config.local_scale,
+                        part_distance_);
+    out_parts = 0;
+    out_count = 0;
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      if (part_distance_[p] > M.threshold(motion, p)) out_parts |= BodyPartMask(1u << p);
+      if (part_distance_[p] > M.dm_threshold(motion, p)) ++out_count;
+    }
+  }
+  /// Brute-force k nearest columns of Y in [begin, end) to q into idx_ / dst_.
+  int detail_knn(const Eigen::MatrixXf& Y, const Eigen::VectorXf& norms, const float* q, int k, int begin, int end) {
+    const int n = end - begin;
+    Eigen::Map<const Eigen::VectorXf> Q(q, Y.rows());
+    auto seg = kdist_.segment(begin, n);
+    seg.noalias() = Y.middleCols(begin, n).transpose() * Q;
+    const float qn = Q.squaredNorm();
+    int found = 0;
+    int* idx = idx_.data();
+    float* d = dst_.data();
+    for (int i = 0; i < n; ++i) {
+      float v = norms[begin + i] - 2.0f * seg[i] + qn;
+      if (v < 0) v = 0;
+      if (found < k) {
+        int p = found++;
+        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+        d[p] = v; idx[p] = begin + i;
+      } else if (v < d[k - 1]) {
+        int p = k - 1;
+        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+        d[p] = v; idx[p] = begin + i;
+      }
+    }
+    return found;
+  }
+  int first_of(int c, int found) const {
+    for (int a = 0; a < found; ++a)
+      if (model_->label[idx_[a]] == c) return a;
+    return found;
+  }
+
+  std::shared_ptr<const RecogniserModel> model_;
+  FeatureWindow window_;
+  Search search_;
+  TrackerFrame frame_;
+  std::array<Eigen::Vector3d, kTrackerJointCount> last_good_;
+  std::array<bool, kTrackerJointCount> ever_good_;
+  std::vector<double> raw_;
+  std::vector<float> z_, y_;
+  std::vector<int> idx_;
+  std::vector<float> dst_;
+  std::vector<double> scratch_;   // part_distances_to
+  std::vector<float> zw_, yw_;    // robust_vote: the window without one part
+  std::vector<double> rawp_;      // part features (part_subwindows > 1)
+  std::vector<float> zp_, zp_tmp_;
+  Eigen::VectorXf kdist_;         // robust_vote: distances to every column
+  std::vector<double> votes_;
+  double part_distance_[kBodyPartCount] = {};
+  Intention intention_;
+  long frame_counter_ = 0;
+};
+
+}  // namespace puppetry
