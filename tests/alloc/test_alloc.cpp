@@ -2,7 +2,7 @@
 // issue 6). Not a timing test: every runtime call below runs many times after construction and
 // one warm-up call, under a counting global allocator (alloc_hook.hpp), and must allocate nothing.
 // Each component's case is compiled in when its header is in the tree.
-#include "alloc_hook.hpp"
+#include <alloc_hook.hpp>
 
 #include <catch2/catch.hpp>
 

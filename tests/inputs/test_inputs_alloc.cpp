@@ -1,6 +1,6 @@
 // The runtime input path allocates nothing per frame (ARCHITECTURE.md): mapping, resampling,
 // body following, tilt correction, filtering and the performer simulator.
-#include "../alloc/alloc_hook.hpp"
+#include <alloc_hook.hpp>
 #include "synthetic_cmu.hpp"
 
 #include <puppetry/input/performer_simulator.hpp>
