@@ -7,4 +7,5 @@ puppetry_add_test(NAME test_controller SOURCES
   test_objects.cpp
   test_alloc.cpp
   test_real_data.cpp
-  test_intention_filter.cpp)
+  test_intention_filter.cpp
+  test_rig_binding.cpp)
