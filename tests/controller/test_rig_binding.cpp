@@ -153,13 +153,15 @@ TEST_CASE("rig binding: a VRM rig (T-pose, no rest rotations) takes the characte
                                                : wq[static_cast<std::size_t>(pa)] * out.rotation[static_cast<std::size_t>(j)];
     }
     for (const auto& [c, name] : r.bones) {
-      if (c == "lowerneck") continue;  // its chord to the head passes the unbound upperneck
+      // chords through a joint the rig does not have: lowerneck -> head passes upperneck, the
+      // wrist -> fingers chord passes the hand; those bones take the chord's swing (measured < 2°)
+      if (c == "lowerneck" || c == "lwrist" || c == "rwrist") continue;
       const double d = wq[static_cast<std::size_t>(r.rig.find(name))].angularDistance(cq[static_cast<std::size_t>(a.skeleton.at(c))]);
       worst = std::max(worst, d);
     }
   }
   WARN("vrm: worst bound-bone rotation difference " << worst * 180 / M_PI << " degrees over " << poses.size() << " frames");
-  CHECK(worst < 1.0 * M_PI / 180);
+  CHECK(worst < 0.1 * M_PI / 180);
 }
 
 TEST_CASE("rig binding: the demo performer driving the character (DM) reaches the rigs", "[rig]") {
