@@ -37,7 +37,7 @@ fuzz:
 	BUILD=build-fuzz FUZZ_SECONDS=$(FUZZ_SECONDS) fuzz/run-fuzz.sh
 
 # Soak (issue 7): one simulated hour at 30 Hz of real clips with faults through one Controller
-# (puppetry-soak --minutes $(SOAK_MINUTES)); see docs/readme/70-reliability.md.
+# (puppetry-soak --minutes $(SOAK_MINUTES)); see docs/reliability.md.
 SOAK_MINUTES ?= 60
 soak: configure
 	cmake --build $(BUILD) --target puppetry-soak -j $(JOBS)

@@ -1,4 +1,4 @@
-// puppetry-bench — entry point. Cases live in bench_*.cpp; see docs/readme/60-benchmarks.md.
+// puppetry-bench — entry point. Cases live in bench_*.cpp; see docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
 BENCHMARK_MAIN();

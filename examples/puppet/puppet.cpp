@@ -242,7 +242,7 @@ int live(const Args& a, F&& f) {
 #else
   (void)a;
   (void)f;
-  throw Error("--openni: built without OpenNI2/NiTE2 (configure with -DNITE2_ROOT=..., see docs/readme/15-puppet.md)");
+  throw Error("--openni: built without OpenNI2/NiTE2 (configure with -DNITE2_ROOT=..., see docs/puppet.md)");
 #endif
 }
 

@@ -411,7 +411,7 @@ struct StandingResult {
 /// on at least `min_still` of the frames that have a full 0.5 s around them, and at least 1 s
 /// long; otherwise puppetry::Error says what was wrong. `pose_map`: also apply the standing-pose
 /// map (off by default: measured to hurt once tracker examples are in training,
-/// docs/readme/80-performer-space.md). Offline.
+/// docs/performer-space.md). Offline.
 inline StandingResult standing_calibration(const Database& d, const std::vector<TrackerFrame>& frames, std::vector<std::uint8_t> reset,
                                            double seconds, bool pose_map, double min_still = 0.8) {
   StandingResult r;
@@ -669,7 +669,7 @@ class Puppet {
 
   /// The Controller's defaults, except that every joint the tracker reports with a non-zero
   /// confidence counts as tracked: Kinect SDKs' inferred joints have good positions (MSR
-  /// Action3D's c = 0 -> 0.2, docs/readme/50-inputs.md), and some MSR files give the whole
+  /// Action3D's c = 0 -> 0.2, docs/inputs.md), and some MSR files give the whole
   /// upper body confidences of 0.01-0.1 throughout (a16_s03_e01).
   static ControllerOptions options() {
     ControllerOptions o;

@@ -93,7 +93,7 @@ TEST_CASE("tracker filter on real UTKinect: jitter down at rest, bounded lag on 
   CHECK(lag_max < 0.09);
 }
 
-// Hidden (not run by ctest): the parameter sweep behind the table in docs/readme/50-inputs.md.
+// Hidden (not run by ctest): the parameter sweep behind the table in docs/inputs.md.
 //   ./build-in/tests/inputs/test_inputs "[.filter-sweep]"
 TEST_CASE("One Euro parameter sweep on UTKinect", "[.filter-sweep]") {
   const auto dir = puppetry_test::kinect_dir();

@@ -239,7 +239,7 @@ TEST_CASE("Kinect: the stabiliser cuts heading and root-height jitter on UTKinec
 
 // The issue's targets, leave one Kinect subject out (CMU + the other subjects' mimicry examples
 // in training, performer_recogniser_config(): the travel block on), filtered by PartHysteresis.
-// Figures as measured (docs/readme/80-performer-space.md, `puppetry-kinect-eval`); each floor a
+// Figures as measured (docs/performer-space.md, `puppetry-kinect-eval`); each floor a
 // little below the measured figure. "Standing" = still, upright, unlabelled and the root
 // travelling <= 0.15 m/s (still_frames; 2156 windows, 2318 under the definition without the travel
 // test).

@@ -1,5 +1,5 @@
 // Tracker faults (issue 7): for each fault real trackers show, the controller keeps producing
-// finite, valid poses, falls back as documented (docs/readme/70-reliability.md) and, once the
+// finite, valid poses, falls back as documented (docs/reliability.md) and, once the
 // input is good again, returns to what a fault-free run of the same stream gives within a stated
 // time. The performer is the PerformerSimulator over real CMU clips (synthetic when the data
 // folder is absent), walking in place with 4 mm tracker noise; each fault lasts 3 s.

@@ -16,7 +16,7 @@ endif()
 set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_tree.cmake)
 set(_common -DSOURCE=${PUPPETRY_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER} -DJOBS=2)
 # In CI (`make test`) the ASan+UBSan tree builds and runs the whole suite (minus `package`):
-# PUPPETRY_TEST_SANITIZERS_FULL, on by default (timed end to end in docs/readme/70-reliability.md).
+# PUPPETRY_TEST_SANITIZERS_FULL, on by default (timed end to end in docs/reliability.md).
 # -DPUPPETRY_TEST_SANITIZERS_FULL=OFF scopes it to the parser and input suites (test_core,
 # test_io, test_inputs: every file format and dataset reader, the malformed-input tables and the
 # truncation/mutation sweep) for quicker local runs.

@@ -18,7 +18,7 @@
 //   d_cutoff    Hz, the cutoff of the speed estimate (default 1.0, the paper's recommendation);
 //   reset_after seconds: a longer step between frames restarts the filter (default 0.5, the
 //               resampler's gap), as do reset() and a joint becoming untracked.
-// Measured on UTKinect (tests/inputs/test_filter.cpp): see docs/readme/50-inputs.md.
+// Measured on UTKinect (tests/inputs/test_filter.cpp): see docs/inputs.md.
 // Runtime: fixed-size state, apply() does not allocate.
 #pragma once
 

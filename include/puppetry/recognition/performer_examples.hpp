@@ -77,7 +77,7 @@ inline void apply_input(PreparedFrames& p, PerformerInput& input) {
 /// from the first to the last of those frames, over their duration, is at most `max_travel`
 /// m/s. The deviation test alone passes a slow walk (0.3 m/s moves a joint only +-7 cm about
 /// its mean over 0.5 s); real walks travel at 0.2-0.5 m/s and more, a person standing drifts
-/// far less (measured on UTKinect: docs/readme/80-performer-space.md). The definition of
+/// far less (measured on UTKinect: docs/performer-space.md). The definition of
 /// "standing" used for UTKinect. `max_travel` <= 0 or infinite: no travel test.
 inline std::vector<std::uint8_t> still_frames(const PreparedFrames& p, int window = 15, double max_deviation = 0.10,
                                              double max_travel = 0.15) {
@@ -182,7 +182,7 @@ std::vector<int> teach(MotionDatabase<Features>& db, const std::string& motion_n
 /// jogging on the spot. Database mocap counts as mimicked in place (its travel block is zero,
 /// DatabaseClip::in_place), so a performer walking on the spot still matches the CMU walks and a
 /// performer really walking matches the tracker examples of real walks. Measured with
-/// puppetry-kinect-eval (docs/readme/80-performer-space.md): UTKinect walks -> MC walk
+/// puppetry-kinect-eval (docs/performer-space.md): UTKinect walks -> MC walk
 /// 51.4 -> 87.3 % together with the travel limit of still_frames(); weight 32 chosen over
 /// 16-150 by that sweep. Parts are compared with whole windows (whole_window_parts()). The CMU
 /// path keeps RecogniserConfig{} (travel off, the sub-window part rule).

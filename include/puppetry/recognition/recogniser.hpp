@@ -25,7 +25,7 @@
 namespace puppetry {
 
 /// Parameters of the default recogniser. Defaults are the measured best on the CMU clips
-/// (docs/readme/35-reproducing-the-paper.md says how each was measured).
+/// (docs/reproducing-the-paper.md says how each was measured).
 struct RecogniserConfig {
   double window_ms = 512.0;    ///< window length (the lever that mattered most)
   int parts = 1;               ///< HeadingFeatures sub-windows
@@ -37,7 +37,7 @@ struct RecogniserConfig {
   /// performer who only mimics locomotion in place do not use it (CMU walks travel at ~1.3 m/s,
   /// mimicry on the spot does not travel). performer_recogniser_config() (performer_examples.hpp)
   /// turns it on for training sets that hold tracker examples recorded the way the performer
-  /// moves (real walks travel, jogging on the spot does not): docs/readme/80-performer-space.md.
+  /// moves (real walks travel, jogging on the spot does not): docs/performer-space.md.
   double travel_weight = 0.0;
   bool per_block_scale = true; ///< one standard deviation per feature block (else per dimension)
   int pca_dims = 16;           ///< PCA dimensions of the search space (<= 0: none)
