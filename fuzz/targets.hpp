@@ -14,6 +14,8 @@
 #include <adapters/bvh/bvh.hpp>
 #include <adapters/datasets/datasets.hpp>
 #if __has_include(<nlohmann/json.hpp>)
+#include <adapters/k4abt/k4abt.hpp>
+#include <adapters/mediapipe/mediapipe.hpp>
 #include <adapters/recording/recording.hpp>
 #include <puppetry/io/labels_json.hpp>
 #define PUPPETRY_FUZZ_HAVE_JSON 1
@@ -223,6 +225,57 @@ inline void run_recording(const std::uint8_t* data, std::size_t size) {
       last = f.time;
       for (int j = 0; j < f.joint_count; ++j)
         if (!(f.confidence[j] >= 0.0f && f.confidence[j] <= 1.0f)) violated("recording", "confidence outside [0,1]");
+    }
+  } catch (const puppetry::Error&) {
+  }
+}
+
+/// 15-joint tracker frames: the joint count, finite times never decreasing, finite positions,
+/// confidences in [0, 1] (what the readers of tracker files promise).
+inline void check_tracker_frames(const char* target, const std::vector<puppetry::TrackerFrame>& frames) {
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const auto& f = frames[k];
+    if (f.joint_count != puppetry::kTrackerJointCount) violated(target, "joint_count is not 15");
+    if (!std::isfinite(f.time)) violated(target, "non-finite time");
+    if (k > 0 && f.time < frames[k - 1].time) violated(target, "time decreases");
+    for (int j = 0; j < f.joint_count; ++j) {
+      if (!f.position[j].allFinite()) violated(target, "non-finite position");
+      if (!(f.confidence[j] >= 0.0f && f.confidence[j] <= 1.0f)) violated(target, "confidence outside [0,1]");
+    }
+  }
+}
+
+inline void run_mediapipe(const std::uint8_t* data, std::size_t size) {
+  // First byte: the anchor option and an explicit rate, so all paths run.
+  puppetry::mediapipe::MediaPipeOptions opt;
+  if (size > 0) {
+    opt.anchor = static_cast<puppetry::mediapipe::Anchor>(data[0] % 3);
+    if (data[0] & 4) opt.rate = 5.0;
+  }
+  try {
+    const puppetry::mediapipe::Take t = puppetry::mediapipe::parse_mediapipe_text(std::string(view(data, size)), "fuzz.json", opt);
+    if (t.landmarks.size() != t.frames.size() || t.bodies.size() != t.frames.size() || t.confidence.size() != t.frames.size())
+      violated("mediapipe", "landmarks, confidence, bodies and frames differ in size");
+    if (!(t.rate > 0) || !std::isfinite(t.rate)) violated("mediapipe", "rate not positive");
+    check_tracker_frames("mediapipe", t.frames);
+    for (const auto& lm : t.landmarks)
+      for (const auto& p : lm)
+        if (!p.allFinite()) violated("mediapipe", "non-finite landmark");
+  } catch (const puppetry::Error&) {
+  }
+}
+
+inline void run_k4abt(const std::uint8_t* data, std::size_t size) {
+  try {
+    const puppetry::k4abt::Take t = puppetry::k4abt::parse_k4abt_text(std::string(view(data, size)), "fuzz.json");
+    if (t.raw.size() != t.frames.size() || t.bodies.size() != t.frames.size() || t.orientations.size() != t.frames.size())
+      violated("k4abt", "raw, orientations, bodies and frames differ in size");
+    if (!(t.rate > 0) || !std::isfinite(t.rate)) violated("k4abt", "rate not positive");
+    check_tracker_frames("k4abt", t.frames);
+    for (std::size_t k = 0; k < t.raw.size(); ++k) {
+      if (t.raw[k].joint_count != puppetry::kK4abtJointCount) violated("k4abt", "raw joint_count is not 32");
+      for (const auto& q : t.orientations[k])
+        if (!q.coeffs().allFinite() || std::abs(q.norm() - 1.0) > 1e-6) violated("k4abt", "orientation not a unit quaternion");
     }
   } catch (const puppetry::Error&) {
   }

@@ -8,10 +8,12 @@
 //                   [--mimicry MIMICRY.tsv | REC.jsonl]... [--no-mimicry] [--examples TEACH.jsonl]...
 //                   [--calibrate [SECONDS]] [--calibrate-pose] [--out DIR] [--quiet]
 //   puppetry-puppet SOURCE --teach CLASS [--teach-seconds S] [--teach-from T] --out TEACH.jsonl
-//   SOURCE: --recording FILE | --kinect-dataset FORMAT FILE |
+//   SOURCE: --recording FILE | --tracker FORMAT FILE (--kinect-dataset: an alias) |
 //           --performer-asf ASF --performer-amc AMC [--splice PART=AMC] [--scale S] [--noise SIGMA] [--seed N] |
 //           --openni [URI]
 #include "puppet.hpp"
+
+#include <adapters/trackers.hpp>
 
 #ifdef PUPPETRY_HAVE_NITE2
 #include <adapters/openni/openni_source.hpp>
@@ -34,9 +36,11 @@ const char* kUsage =
     "                       [--mimicry FILE]... [--no-mimicry] [--examples TEACH.jsonl]... [--calibrate [SECONDS]]\n"
     "                       [--out DIR] [--quiet]\n"
     "       puppetry-puppet SOURCE --teach CLASS [--teach-seconds S] [--teach-from T] --out TEACH.jsonl\n"
-    "  SOURCE: --recording FILE | --kinect-dataset utkinect|msr-action3d FILE |\n"
+    "  SOURCE: --recording FILE | --tracker utkinect|msr-action3d|mediapipe|k4abt FILE |\n"
     "          --performer-asf ASF --performer-amc AMC [--splice PART=AMC] [--scale S] [--noise SIGMA] [--seed N] |\n"
     "          --openni [URI]   (live OpenNI2/NiTE2 sensor or .oni file; Ctrl-C ends the take)\n"
+    "  --tracker   a tracker file: UTKinect, MSR Action3D, MediaPipe Pose JSON, Azure Kinect offline_processor JSON\n"
+    "              (docs/trackers.md; --kinect-dataset FORMAT FILE is an alias)\n"
     "  --database  clip index (default: data/demo/INDEX.tsv of the source tree); --clips DIR = DIR/INDEX.tsv\n"
     "  --labels    paper mode: active / constrained joints (default: data/labels/paper.json)\n"
     "  --mimicry   performer-space training examples (repeatable): a MIMICRY.tsv-format index of tracker\n"
@@ -84,7 +88,7 @@ Args parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
     if (f == "--recording") { set_source("recording"); a.recording = value(i); }
-    else if (f == "--kinect-dataset") { set_source("kinect-dataset"); a.format = value(i); a.file = value(i); }
+    else if (f == "--kinect-dataset" || f == "--tracker") { set_source("tracker"); a.format = value(i); a.file = value(i); }
     else if (f == "--performer-asf") { set_source("performer"); a.asf = value(i); }
     else if (f == "--performer-amc") { set_source("performer"); a.amc = value(i); }
     else if (f == "--splice") a.splice = value(i);
@@ -110,14 +114,15 @@ Args parse(int argc, char** argv) {
     else if (f == "--quiet") a.quiet = true;
     else throw Error("unknown argument '" + f + "'");
   }
-  if (a.source.empty()) throw Error("no performer given (--recording, --kinect-dataset, --performer-asf/--performer-amc or --openni)");
+  if (a.source.empty()) throw Error("no performer given (--recording, --tracker, --performer-asf/--performer-amc or --openni)");
   if (a.source == "performer" && (a.asf.empty() || a.amc.empty())) throw Error("--performer-asf and --performer-amc go together");
   if (a.source != "performer" && (!a.splice.empty() || a.scale != 1.0 || a.noise != 0.0))
     throw Error("--splice, --scale and --noise apply to the simulated performer (--performer-asf/--performer-amc)");
   if (!a.splice.empty() && a.splice.find('=') == std::string::npos) throw Error("--splice wants PART=AMC, e.g. right_arm=13_39.amc");
   if (a.mode != "default" && a.mode != "paper") throw Error("--mode is 'default' or 'paper', not '" + a.mode + "'");
-  if (a.format != "" && a.format != "utkinect" && a.format != "msr-action3d")
-    throw Error("--kinect-dataset: format is 'utkinect' or 'msr-action3d', not '" + a.format + "'");
+  const auto& formats = trackers::tracker_formats();
+  if (a.format != "" && std::find(formats.begin(), formats.end(), a.format) == formats.end())
+    throw Error("--tracker: format is 'utkinect', 'msr-action3d', 'mediapipe' or 'k4abt', not '" + a.format + "'");
   if (!(a.calibrate_seconds >= 1.0 && a.calibrate_seconds <= 30.0)) throw Error("--calibrate: SECONDS must be in [1, 30]");
   if (!a.teach.empty()) {
     const auto m = puppet::motion_names();
@@ -132,6 +137,18 @@ Args parse(int argc, char** argv) {
     if (a.calibrate) throw Error("--teach records the source as it is; --calibrate applies when playing (the teach take calibrates itself)");
   }
   return a;
+}
+
+/// --tracker FORMAT FILE: the file's 15-joint frames, one body followed, resampled to 30 Hz.
+puppet::Performance load_tracker(const std::string& format, const std::string& path, bool quiet) {
+  if (!fs::exists(path)) throw Error(path + ": tracker file not found");
+  const trackers::TrackerTake t = trackers::read_tracker_file(format, path);
+  if (!quiet) std::printf("puppetry-puppet: --tracker %s %s: %s\n", format.c_str(), path.c_str(), t.note.c_str());
+  puppet::Performance p;
+  p.name = fs::path(path).filename().string();
+  FrameSequence seq = t.sequence();
+  puppet::drain(seq, p);
+  return p;
 }
 
 /// A whole offline performance as a stream (the frame loop reads live sensors the same way).
@@ -256,7 +273,7 @@ int main(int argc, char** argv) {
     // 1. The performer (offline sources are read whole; the live sensor streams in play()).
     std::unique_ptr<puppet::Performance> perf;
     if (a.source == "recording") perf = std::make_unique<puppet::Performance>(puppet::load_recording(a.recording));
-    else if (a.source == "kinect-dataset") perf = std::make_unique<puppet::Performance>(puppet::load_kinect(a.format, a.file));
+    else if (a.source == "tracker") perf = std::make_unique<puppet::Performance>(load_tracker(a.format, a.file, a.quiet));
     else if (a.source == "performer") {
       puppet::SimulatedPerformer s{a.asf, a.amc, "", "", a.scale, a.noise, a.seed};
       if (!a.splice.empty()) {

@@ -59,4 +59,8 @@ TEST_CASE("fuzz regressions: labels_json", "[reliability][fuzz]") {
 TEST_CASE("fuzz regressions: recording", "[reliability][fuzz]") {
   CHECK(replay("recording", puppetry_fuzz::run_recording) > 0);
 }
+TEST_CASE("fuzz regressions: mediapipe", "[reliability][fuzz]") {
+  CHECK(replay("mediapipe", puppetry_fuzz::run_mediapipe) > 0);
+}
+TEST_CASE("fuzz regressions: k4abt", "[reliability][fuzz]") { CHECK(replay("k4abt", puppetry_fuzz::run_k4abt) > 0); }
 #endif
