@@ -5,3 +5,6 @@ target_include_directories(puppetry-inspect PRIVATE ${PUPPETRY_SOURCE_DIR}/examp
 if(NOT MSVC)
   target_compile_options(puppetry-inspect PRIVATE -Wall -Wextra)
 endif()
+if(TARGET puppetry::gltf)
+  target_link_libraries(puppetry-inspect PRIVATE puppetry::gltf)
+endif()

@@ -1,12 +1,16 @@
 // puppetry-inspect — a thin program over the ASF/AMC and BVH adapters: prints a skeleton's
-// joint tree and a motion's frame count, rate, duration and extent, and converts to BVH.
+// joint tree and a motion's frame count, rate, duration and extent, and converts to BVH, glTF
+// (.glb) and VRM animation (.vrma; glTF export needs libtinygltf-dev, docs/gltf.md).
 //
-//   puppetry-inspect SKELETON.asf [MOTION.amc] [--fps F] [--bvh OUT.bvh]
-//   puppetry-inspect MOTION.bvh [--scale METRES_PER_UNIT] [--bvh OUT.bvh]
+//   puppetry-inspect SKELETON.asf [MOTION.amc] [--fps F] [--bvh OUT.bvh] [--gltf OUT.glb] [--vrma OUT.vrma]
+//   puppetry-inspect MOTION.bvh [--scale METRES_PER_UNIT] [--bvh OUT.bvh] [--gltf OUT.glb] [--vrma OUT.vrma]
 //
 // On bad input it prints the error (file, line, what was expected) and exits 1.
 #include <adapters/asf/asf.hpp>
 #include <adapters/bvh/bvh.hpp>
+#ifdef PUPPETRY_HAVE_TINYGLTF
+#include <adapters/gltf/gltf.hpp>
+#endif
 
 #include <puppetry/core/clip.hpp>
 #include <puppetry/core/pose.hpp>
@@ -24,10 +28,12 @@ using namespace puppetry;
 namespace {
 
 const char* kUsage =
-    "usage: puppetry-inspect SKELETON.asf [MOTION.amc] [--fps F] [--bvh OUT.bvh]\n"
-    "       puppetry-inspect MOTION.bvh [--scale METRES_PER_UNIT] [--bvh OUT.bvh]\n"
+    "usage: puppetry-inspect SKELETON.asf [MOTION.amc] [--fps F] [--bvh OUT.bvh] [--gltf OUT.glb] [--vrma OUT.vrma]\n"
+    "       puppetry-inspect MOTION.bvh [--scale METRES_PER_UNIT] [--bvh OUT.bvh] [--gltf OUT.glb] [--vrma OUT.vrma]\n"
     "Prints the joint tree, frame count, rate, duration and the motion's extent; --bvh writes\n"
-    "the motion (or the skeleton's rest pose) as BVH in centimetres. --fps sets the AMC rate\n"
+    "the motion (or the skeleton's rest pose) as BVH in centimetres, --gltf as binary glTF 2.0\n"
+    "(skeleton, skinned box body, animation), --vrma as VRM animation (VRMC_vrm_animation, the\n"
+    "humanoid bones of a CMU, Mixamo, VRM or Unreal-named skeleton). --fps sets the AMC rate\n"
     "(default 120, CMU), --scale the BVH unit (default 0.01: centimetres; 0: guess).\n";
 
 struct Usage : std::runtime_error {
@@ -114,7 +120,7 @@ void print_motion(const Clip& c) {
 
 int run(int argc, char** argv) {
   std::vector<std::string> files;
-  std::string bvh_out;
+  std::string bvh_out, gltf_out, vrma_out;
   double fps = 120.0, scale = 0.01;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -123,6 +129,8 @@ int run(int argc, char** argv) {
       return std::string(argv[++i]);
     };
     if (a == "--bvh") bvh_out = value("an output path");
+    else if (a == "--gltf") gltf_out = value("an output path");
+    else if (a == "--vrma") vrma_out = value("an output path");
     else if (a == "--fps") {
       const std::string v = value("a rate");
       if (!text::parse_double(v, fps) || !(fps > 0)) throw Usage("--fps: expected a positive number, found '" + v + "'");
@@ -136,6 +144,10 @@ int run(int argc, char** argv) {
     else files.push_back(a);
   }
   if (files.empty() || files.size() > 2) throw Usage(files.empty() ? "no input file" : "too many input files");
+#ifndef PUPPETRY_HAVE_TINYGLTF
+  if (!gltf_out.empty() || !vrma_out.empty())
+    throw Error("--gltf/--vrma: this build has no glTF export (Debian libtinygltf-dev was not found)");
+#endif
 
   Clip clip;
   bool have_motion = false;
@@ -173,6 +185,22 @@ int run(int argc, char** argv) {
     std::cout << "wrote " << bvh_out << " (" << clip.frame_count() << (have_motion ? " frames" : " frame, the rest pose")
               << ", centimetres)\n";
   }
+#ifdef PUPPETRY_HAVE_TINYGLTF
+  if (!gltf_out.empty()) {
+    gltf::write_glb(gltf_out, clip);
+    std::cout << "wrote " << gltf_out << " (glTF 2.0 binary: " << clip.skeleton.size() << " joints, " << clip.frame_count()
+              << " frames at " << fmt(clip.fps, 0) << " fps)\n";
+  }
+  if (!vrma_out.empty()) {
+    const HumanoidConvention conv = detect_humanoid_convention(clip.skeleton);
+    const HumanoidMap map = humanoid_bones(clip.skeleton, conv);
+    int bones = 0;
+    for (int j : map) bones += j >= 0;
+    gltf::write_vrma(vrma_out, clip, conv);
+    std::cout << "wrote " << vrma_out << " (VRM animation: " << bones << " humanoid bones, " << humanoid_convention_name(conv)
+              << " names, " << clip.frame_count() << " frames)\n";
+  }
+#endif
   return 0;
 }
 
