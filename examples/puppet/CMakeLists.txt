@@ -18,3 +18,7 @@ if(TARGET puppetry::json)
 else()
   message(STATUS "puppetry: nlohmann-json not found; puppetry-puppet skipped")
 endif()
+# character.glb / character.vrma beside character.bvh when TinyGLTF was found (examples/adapters/gltf).
+if(TARGET puppetry-puppet AND TARGET puppetry::gltf)
+  target_link_libraries(puppetry-puppet PRIVATE puppetry::gltf)
+endif()

@@ -13,6 +13,10 @@
 //           --openni [URI]
 #include "puppet.hpp"
 
+#ifdef PUPPETRY_HAVE_TINYGLTF
+#include <adapters/gltf/gltf.hpp>
+#endif
+
 #ifdef PUPPETRY_HAVE_NITE2
 #include <adapters/openni/openni_source.hpp>
 #include <csignal>
@@ -48,7 +52,7 @@ const char* kUsage =
     "              the standing pose onto the database's idle pose\n"
     "  --teach CLASS  record a teach take instead of playing: --teach-seconds S (default 4) of the source from\n"
     "              --teach-from T seconds (default 0) written as a recording to --out FILE\n"
-    "  --out       output folder (default: build/puppet): timeline.json, character.bvh, index.html, summary.json\n";
+    "  --out       output folder (default: build/puppet): timeline.json, character.bvh (.glb, .vrma), index.html, summary.json\n";
 
 struct Args {
   std::string source, recording, format, file, asf, amc, splice, uri, labels;
@@ -63,6 +67,21 @@ struct Args {
   unsigned long long seed = 1;
   bool quiet = false;
 };
+
+/// character.glb and character.vrma beside character.bvh (docs/gltf.md), when built with TinyGLTF.
+void write_character_gltf(const fs::path& out, const Skeleton& s, const std::vector<Pose>& poses, double rate) {
+#ifdef PUPPETRY_HAVE_TINYGLTF
+  const Clip c = gltf::poses_clip(s, poses, rate, "puppetry-puppet character");
+  gltf::write_glb((out / "character.glb").string(), c);
+  try {
+    gltf::write_vrma((out / "character.vrma").string(), c);
+  } catch (const Error& e) {  // a character that is no humanoid still gets its .glb
+    std::fprintf(stderr, "puppetry-puppet: no character.vrma: %s\n", e.what());
+  }
+#else
+  (void)out, (void)s, (void)poses, (void)rate;
+#endif
+}
 
 double number(const std::string& flag, const std::string& v) {
   char* end = nullptr;
@@ -214,6 +233,7 @@ int play(const Args& a, const puppet::Database& db, R recogniser, Stream& in, co
   const fs::path out = fs::absolute(a.out);
   puppet::write_timeline((out / "timeline.json").string(), p.run());
   puppet::write_character_bvh((out / "character.bvh").string(), db.character, p.run(), 30.0);
+  write_character_gltf(out, db.character, p.run().poses, 30.0);
   puppet::write_page((out / "index.html").string(), db, p.run(), name + " -> " + fs::path(db.index_path).parent_path().filename().string() +
                      " database (" + a.mode + " recogniser)", truth);
   const puppet::Summary s = puppet::summarise(p.run(), truth);
