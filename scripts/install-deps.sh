@@ -9,6 +9,7 @@ case "$what" in
   demo|bench) pkgs+=(python3) ;;
   fuzz) pkgs+=(clang libclang-rt-14-dev) ;;
 esac
+case "$what" in build|test) pkgs+=(libtinygltf-dev) ;; esac; if [ "$what" = test ]; then pkgs+=(nodejs); command -v npm >/dev/null 2>&1 || pkgs+=(npm); fi  # glTF export + its validator (docs/gltf.md)
 missing=()
 for p in "${pkgs[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then missing+=("$p"); fi

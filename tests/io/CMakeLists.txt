@@ -1,8 +1,21 @@
 # File formats: ASF/AMC, clip index, BVH (examples/adapters/{asf,bvh}), on hand-written inputs,
 # a malformed-input table and the real CMU clips (skipped when ../shared/data is absent).
+# glTF / VRMA export (test_gltf.cpp) when TinyGLTF was found (examples/adapters/gltf: puppetry::gltf);
+# its puppet case runs puppetry-puppet, so the puppet is built with test_io.
+set(_io_gltf_sources)
+set(_io_gltf_libs)
+if(TARGET puppetry::gltf)
+  set(_io_gltf_sources test_gltf.cpp)
+  set(_io_gltf_libs puppetry::gltf)
+else()
+  message(STATUS "puppetry: TinyGLTF not found; test_io runs without the glTF export tests")
+endif()
 puppetry_add_test(NAME test_io SOURCES
   test_asf.cpp test_bvh.cpp test_clip_index.cpp test_malformed.cpp test_real_data.cpp
-  test_blender.cpp)
+  test_blender.cpp ${_io_gltf_sources} LIBS ${_io_gltf_libs})
+if(TARGET puppetry::gltf AND TARGET puppetry-puppet)
+  add_dependencies(test_io puppetry-puppet)
+endif()
 
 # Each adapter header compiles on its own (one TU per header, an OBJECT library).
 set(_io_adapter_headers common/text.hpp asf/asf.hpp asf/clip_index.hpp bvh/bvh.hpp)

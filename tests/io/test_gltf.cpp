@@ -1,0 +1,371 @@
+// glTF 2.0 / VRM animation export (examples/adapters/gltf): a clip and the puppet's demo run
+// written as .glb and .vrma, read back with TinyGLTF's loader (bones, frames, joint positions and
+// root travel against the BVH of the same motion), validated by the Khronos glTF-Validator (npm
+// gltf-validator, installed under the build dir; skipped without node/npm) and, when Blender is
+// installed, imported by Blender's glTF importer (tests/io/blender_import_gltf.py).
+#include <adapters/asf/asf.hpp>
+#include <adapters/bvh/bvh.hpp>
+#include <adapters/gltf/gltf.hpp>
+
+#include <puppetry/core/humanoid.hpp>
+
+#include <catch2/catch.hpp>
+
+#include "test_data.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+using namespace puppetry;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+std::string run_capture(const std::string& cmd, int& rc) {
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) {
+    rc = -1;
+    return out;
+  }
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int st = pclose(p);
+  rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return out;
+}
+
+bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0; }
+
+fs::path out_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("puppetry_test_gltf_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// A clip to export: CMU 16_15 (a walk) when the data is there, else a shipped demo clip.
+Clip test_clip() {
+  const fs::path cmu = puppetry_test::cmu_dir();
+  if (!cmu.empty()) {
+    const asf::Asf a = asf::read_asf((cmu / "16" / "16.asf").string());
+    return asf::read_amc(a, (cmu / "16" / "16_15.amc").string());
+  }
+  WARN("CMU data not found: exporting the shipped demo clip data/demo/demo_05.amc instead");
+  const asf::Asf a = asf::read_asf((puppetry_test::source_dir() / "data" / "demo" / "demo.asf").string());
+  return asf::read_amc(a, (puppetry_test::source_dir() / "data" / "demo" / "demo_05.amc").string());
+}
+
+tinygltf::Model load(const fs::path& p) {
+  tinygltf::TinyGLTF io;
+  tinygltf::Model m;
+  std::string err, warn;
+  const bool ok = io.LoadBinaryFromFile(&m, &err, &warn, p.string());
+  INFO(p.string() << ": " << err << warn);
+  REQUIRE(ok);
+  return m;
+}
+
+/// An accessor's floats (tightly packed, as the exporter writes them).
+std::vector<float> floats(const tinygltf::Model& m, int accessor, int per_element) {
+  const auto& a = m.accessors.at(static_cast<std::size_t>(accessor));
+  REQUIRE(a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT);
+  const auto& v = m.bufferViews.at(static_cast<std::size_t>(a.bufferView));
+  const auto& b = m.buffers.at(static_cast<std::size_t>(v.buffer));
+  std::vector<float> out(a.count * static_cast<std::size_t>(per_element));
+  REQUIRE(v.byteOffset + a.byteOffset + out.size() * 4 <= b.data.size());
+  std::memcpy(out.data(), b.data.data() + v.byteOffset + a.byteOffset, out.size() * 4);
+  return out;
+}
+
+/// The glTF file as a Clip: nodes 0..joints-1 as the skeleton (parents from node children, rest
+/// offsets from node translations), frames from the first animation's channels.
+Clip clip_from_gltf(const tinygltf::Model& m, int joints) {
+  Clip c;
+  std::vector<int> parent(static_cast<std::size_t>(joints), -1);
+  for (int j = 0; j < joints; ++j)
+    for (int k : m.nodes.at(static_cast<std::size_t>(j)).children) parent.at(static_cast<std::size_t>(k)) = j;
+  for (int j = 0; j < joints; ++j) {
+    const auto& t = m.nodes[static_cast<std::size_t>(j)].translation;
+    const Eigen::Vector3d off = t.size() == 3 ? Eigen::Vector3d(t[0], t[1], t[2]) : Eigen::Vector3d::Zero();
+    c.skeleton.add(m.nodes[static_cast<std::size_t>(j)].name, parent[static_cast<std::size_t>(j)], off);
+  }
+  REQUIRE(m.animations.size() == 1);
+  const auto& anim = m.animations[0];
+  const auto times = floats(m, anim.samplers.at(0).input, 1);
+  c.fps = times.size() > 1 ? (times.size() - 1) / static_cast<double>(times.back()) : 30.0;
+  c.frames.assign(times.size(), Pose::rest(c.skeleton));
+  for (const auto& ch : anim.channels) {
+    const auto& s = anim.samplers.at(static_cast<std::size_t>(ch.sampler));
+    CHECK(s.input == anim.samplers[0].input);
+    CHECK(s.interpolation == "LINEAR");
+    REQUIRE(ch.target_node >= 0);
+    REQUIRE(ch.target_node < joints);
+    if (ch.target_path == "translation") {
+      CHECK(ch.target_node == 0);  // root motion on the root only
+      const auto v = floats(m, s.output, 3);
+      REQUIRE(v.size() == 3 * times.size());
+      for (std::size_t k = 0; k < times.size(); ++k) c.frames[k].root = Eigen::Vector3d(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+    } else {
+      REQUIRE(ch.target_path == "rotation");
+      const auto v = floats(m, s.output, 4);
+      REQUIRE(v.size() == 4 * times.size());
+      for (std::size_t k = 0; k < times.size(); ++k)
+        c.frames[k].local[static_cast<std::size_t>(ch.target_node)] =
+            Eigen::Quaterniond(v[4 * k + 3], v[4 * k], v[4 * k + 1], v[4 * k + 2]).normalized();
+    }
+  }
+  return c;
+}
+
+/// Horizontal path length of the root.
+double root_travel(const Clip& c) {
+  double d = 0;
+  for (int k = 1; k < c.frame_count(); ++k) {
+    Eigen::Vector3d s = c.frames[static_cast<std::size_t>(k)].root - c.frames[static_cast<std::size_t>(k - 1)].root;
+    s.y() = 0;
+    d += s.norm();
+  }
+  return d;
+}
+
+/// Worst joint position difference (metres) between two clips on the same joint names, every frame.
+double worst_joint_difference(const Clip& a, const Clip& b) {
+  REQUIRE(a.frame_count() == b.frame_count());
+  double worst = 0;
+  for (int k = 0; k < a.frame_count(); ++k) {
+    const auto pa = global_positions(a.skeleton, a.frames[static_cast<std::size_t>(k)]);
+    const auto pb = global_positions(b.skeleton, b.frames[static_cast<std::size_t>(k)]);
+    for (int j = 0; j < a.skeleton.size(); ++j) {
+      const int i = b.skeleton.find(a.skeleton.names[static_cast<std::size_t>(j)]);
+      REQUIRE(i >= 0);
+      worst = std::max(worst, (pa[static_cast<std::size_t>(j)] - pb[static_cast<std::size_t>(i)]).norm());
+    }
+  }
+  return worst;
+}
+
+/// Checks a .glb export against the BVH of the same motion: bones, frames, joints, root travel.
+void check_glb_against_bvh(const fs::path& glb, const fs::path& bvh_path, const Clip& original) {
+  const tinygltf::Model m = load(glb);
+  const int n = original.skeleton.size();
+  CHECK(m.asset.version == "2.0");
+  REQUIRE(m.skins.size() == 1);
+  CHECK(m.skins[0].joints.size() == static_cast<std::size_t>(n));
+  REQUIRE(m.nodes.size() == static_cast<std::size_t>(n) + 1);  // the joints and the body
+  CHECK(m.nodes.back().mesh == 0);
+  CHECK(m.nodes.back().skin == 0);
+  REQUIRE(m.meshes.size() == 1);
+  CHECK(m.accessors.at(static_cast<std::size_t>(m.meshes[0].primitives.at(0).attributes.at("POSITION"))).count > 100);
+  REQUIRE(m.animations.size() == 1);
+  CHECK(m.animations[0].channels.size() == static_cast<std::size_t>(n) + 1);
+  const Clip back = clip_from_gltf(m, n);
+  const Clip bvh = bvh::read_bvh(bvh_path.string());
+  CHECK(back.skeleton.size() == bvh.skeleton.size());
+  CHECK(back.frame_count() == original.frame_count());
+  CHECK(back.frame_count() == bvh.frame_count());
+  CHECK(back.fps == Approx(bvh.fps).epsilon(1e-4));
+  const double travel_gltf = root_travel(back), travel_bvh = root_travel(bvh);
+  WARN(glb.filename().string() << ": " << back.frame_count() << " frames, " << n << " bones, root travel glTF "
+                               << travel_gltf << " m, BVH " << travel_bvh << " m");
+  CHECK(std::abs(travel_gltf - travel_bvh) < 0.01);  // issue 14: within 1 cm
+  CHECK(worst_joint_difference(back, bvh) < 0.01);   // every joint, every frame, within 1 cm
+  CHECK(worst_joint_difference(back, original) < 0.002);
+}
+
+/// Checks a .vrma: extension, human bones on the right nodes, hips translation only, bone world
+/// rotations equal to the character's.
+void check_vrma(const fs::path& vrma, const Clip& original) {
+  const tinygltf::Model m = load(vrma);
+  REQUIRE(m.extensionsUsed.size() == 1);
+  CHECK(m.extensionsUsed[0] == "VRMC_vrm_animation");
+  REQUIRE(m.extensions.count("VRMC_vrm_animation") == 1);
+  const tinygltf::Value& ext = m.extensions.at("VRMC_vrm_animation");
+  CHECK(ext.Get("specVersion").Get<std::string>() == "1.0");
+  const tinygltf::Value& hb = ext.Get("humanoid").Get("humanBones");
+  REQUIRE(hb.IsObject());
+  CHECK(m.meshes.empty());
+  const HumanoidMap map = humanoid_bones(original.skeleton);
+  int mapped = 0;
+  for (int j : map) mapped += j >= 0;
+  CHECK(hb.Keys().size() == static_cast<std::size_t>(mapped));
+  REQUIRE(m.nodes.size() == static_cast<std::size_t>(mapped));
+  const Clip back = clip_from_gltf(m, mapped);
+  CHECK(back.frame_count() == original.frame_count());
+  double worst_deg = 0;
+  for (int b = 0; b < kHumanoidBoneCount; ++b) {
+    const auto bone = static_cast<HumanoidBone>(b);
+    const int joint = map[static_cast<std::size_t>(b)];
+    if (joint < 0) continue;
+    INFO(humanoid_bone_name(bone));
+    REQUIRE(hb.Has(humanoid_bone_name(bone)));
+    const int node = hb.Get(humanoid_bone_name(bone)).Get("node").Get<int>();
+    REQUIRE(node >= 0);
+    REQUIRE(node < mapped);
+    CHECK(m.nodes[static_cast<std::size_t>(node)].name == humanoid_bone_name(bone));
+    if (humanoid_bone_required(bone)) CHECK(joint >= 0);
+    // World rotation of the bone in the .vrma = the character's, on every 10th frame.
+    for (int k = 0; k < back.frame_count(); k += 10) {
+      std::vector<Eigen::Vector3d> pa(static_cast<std::size_t>(original.skeleton.size())), pb(static_cast<std::size_t>(mapped));
+      std::vector<Eigen::Quaterniond> qa(pa.size()), qb(pb.size());
+      forward_kinematics(original.skeleton, original.frames[static_cast<std::size_t>(k)], pa.data(), qa.data());
+      forward_kinematics(back.skeleton, back.frames[static_cast<std::size_t>(k)], pb.data(), qb.data());
+      worst_deg = std::max(worst_deg, qa[static_cast<std::size_t>(joint)].angularDistance(qb[static_cast<std::size_t>(node)]) * 57.2958);
+      if (bone == HumanoidBone::hips) CHECK((pa[static_cast<std::size_t>(joint)] - pb[0]).norm() < 0.002);
+    }
+  }
+  CHECK(worst_deg < 0.1);
+}
+
+/// The validator's summary line for each file; empty (and a WARN) when it cannot be run.
+std::string validate(const std::vector<fs::path>& files) {
+  if (!have("node") || !have("npm")) {
+    WARN("SKIPPED: node/npm not installed (Debian: apt-get install nodejs npm); glTF-Validator not run");
+    return {};
+  }
+  const fs::path prefix = fs::path(PUPPETRY_BINARY_DIR) / "node";
+  const fs::path modules = prefix / "node_modules";
+  int rc = 0;
+  if (!fs::exists(modules / "gltf-validator" / "package.json")) {
+    const std::string log = run_capture("npm install --no-audit --no-fund --prefix " + q(prefix) + " gltf-validator", rc);
+    if (rc != 0 || !fs::exists(modules / "gltf-validator" / "package.json")) {
+      WARN("SKIPPED: npm install gltf-validator failed (rc " << rc << "): " << log);
+      return {};
+    }
+  }
+  std::string cmd = "node " + q(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "gltf-validate.js") + " --modules " + q(modules);
+  for (const auto& f : files) cmd += " " + q(f);
+  const std::string out = run_capture(cmd, rc);
+  INFO(out);
+  CHECK(rc == 0);
+  WARN(out);
+  return out;
+}
+
+int count_of(const std::string& report, const fs::path& file, const std::string& key) {
+  const std::size_t line = report.find(file.string() + ":");
+  if (line == std::string::npos) return -1;
+  const std::size_t k = report.find(key + "=", line);
+  return k == std::string::npos ? -1 : std::atoi(report.c_str() + k + key.size() + 1);
+}
+
+std::string extensions_of(const std::string& report, const fs::path& file) {
+  const std::size_t line = report.find(file.string() + ":");
+  const std::size_t k = report.find("extensions=", line);
+  if (line == std::string::npos || k == std::string::npos) return {};
+  return report.substr(k + 11, report.find(' ', k) - k - 11);
+}
+
+}  // namespace
+
+TEST_CASE("a clip exported as glTF reads back with its bones, frames and root travel", "[io][gltf]") {
+  const Clip clip = test_clip();
+  const fs::path dir = out_dir("clip");
+  bvh::write_bvh((dir / "clip.bvh").string(), clip);
+  gltf::write_glb((dir / "clip.glb").string(), clip);
+  check_glb_against_bvh(dir / "clip.glb", dir / "clip.bvh", clip);
+  CHECK(root_travel(clip) > 1.0);  // a walk: the root does travel
+}
+
+TEST_CASE("a clip exported as VRM animation maps the humanoid bones to nodes", "[io][gltf][vrma]") {
+  const Clip clip = test_clip();
+  const fs::path dir = out_dir("vrma");
+  gltf::write_vrma((dir / "clip.vrma").string(), clip);
+  check_vrma(dir / "clip.vrma", clip);
+}
+
+TEST_CASE("VRM animation export rejects a skeleton without the humanoid bones or T-pose", "[io][gltf][vrma]") {
+  Clip c;
+  c.name = "stick";
+  c.skeleton.add("a", -1, Eigen::Vector3d(0, 1, 0));
+  c.skeleton.add("b", 0, Eigen::Vector3d(0, 1, 0));
+  c.frames.push_back(Pose::rest(c.skeleton));
+  const fs::path dir = out_dir("bad");
+  CHECK_THROWS_WITH(gltf::write_vrma((dir / "x.vrma").string(), c), Catch::Contains("none of the humanoid conventions"));
+  // A CMU skeleton with its arms rotated down in the rest pose is no VRM T-pose.
+  Clip d = test_clip();
+  d.frames.resize(2);
+  for (const char* arm : {"lhumerus", "rhumerus"}) {
+    const int j = d.skeleton.at(arm);
+    for (int k : d.skeleton.children(j)) d.skeleton.offsets[static_cast<std::size_t>(k)] = Eigen::Vector3d(0, -d.skeleton.offsets[static_cast<std::size_t>(k)].norm(), 0);
+  }
+  CHECK_THROWS_WITH(gltf::write_vrma((dir / "y.vrma").string(), d), Catch::Contains("not a VRM T-pose"));
+  Clip e;
+  e.skeleton = c.skeleton;
+  CHECK_THROWS_WITH(gltf::write_glb((dir / "z.glb").string(), e), Catch::Contains("no frames"));
+  Clip f = c;
+  f.frames[0].root.x() = std::nan("");
+  CHECK_THROWS_WITH(gltf::write_glb((dir / "z.glb").string(), f), Catch::Contains("non-finite"));
+}
+
+TEST_CASE("glTF-Validator: the clip's .glb and .vrma have no errors", "[io][gltf][validator]") {
+  const Clip clip = test_clip();
+  const fs::path dir = out_dir("validate");
+  gltf::write_glb((dir / "clip.glb").string(), clip);
+  gltf::write_vrma((dir / "clip.vrma").string(), clip);
+  const std::string report = validate({dir / "clip.glb", dir / "clip.vrma"});
+  if (report.empty()) return;
+  CHECK(count_of(report, dir / "clip.glb", "errors") == 0);
+  CHECK(count_of(report, dir / "clip.glb", "warnings") == 0);
+  CHECK(count_of(report, dir / "clip.vrma", "errors") == 0);
+  CHECK(extensions_of(report, dir / "clip.vrma") == "VRMC_vrm_animation");
+}
+
+TEST_CASE("the puppet's demo run: character.glb and .vrma validate and match character.bvh", "[io][gltf][puppet]") {
+  const fs::path puppet = fs::path(PUPPETRY_BINARY_DIR) / "examples" / "puppet" / "puppetry-puppet";
+  if (!fs::exists(puppet)) {
+    WARN("SKIPPED: puppetry-puppet not built (" << puppet.string() << ")");
+    return;
+  }
+  const fs::path dir = out_dir("puppet");
+  const fs::path src = puppetry_test::source_dir();
+  int rc = 0;
+  const std::string log = run_capture(q(puppet) + " --recording " + q(src / "data" / "demo" / "performer.jsonl") + " --database " +
+                                          q(src / "data" / "demo" / "INDEX.tsv") + " --out " + q(dir) + " --quiet",
+                                      rc);
+  INFO(log);
+  REQUIRE(rc == 0);
+  REQUIRE(fs::exists(dir / "character.glb"));
+  REQUIRE(fs::exists(dir / "character.vrma"));
+  const Clip bvh = bvh::read_bvh((dir / "character.bvh").string());
+  CHECK(bvh.frame_count() > 1000);  // the ~51 s demo at 30 Hz
+  check_glb_against_bvh(dir / "character.glb", dir / "character.bvh", bvh);
+  check_vrma(dir / "character.vrma", bvh);
+  const std::string report = validate({dir / "character.glb", dir / "character.vrma"});
+  if (report.empty()) return;
+  CHECK(count_of(report, dir / "character.glb", "errors") == 0);
+  CHECK(count_of(report, dir / "character.vrma", "errors") == 0);
+  CHECK(extensions_of(report, dir / "character.vrma") == "VRMC_vrm_animation");
+}
+
+TEST_CASE("Blender's glTF importer reads the .glb with all bones, frames and root travel", "[io][gltf][blender]") {
+  if (!have("blender")) {
+    WARN("SKIPPED: blender not installed (Debian: apt-get install blender python3-numpy)");
+    return;
+  }
+  const Clip clip = test_clip().resampled(30.0);  // Blender keys frames at the scene rate
+  const fs::path dir = out_dir("blender");
+  gltf::write_glb((dir / "clip.glb").string(), clip);
+  int rc = 0;
+  const std::string cmd = "blender -b --factory-startup --python " + q(fs::path(PUPPETRY_SOURCE_DIR) / "tests" / "io" / "blender_import_gltf.py") +
+                          " -- " + q(dir / "clip.glb") + " " + std::to_string(clip.skeleton.size()) + " " +
+                          std::to_string(clip.frame_count()) + " " + std::to_string(root_travel(clip));
+  const std::string out = run_capture(cmd, rc);
+  INFO(out);
+  if (out.find("No module named 'numpy'") != std::string::npos) {
+    WARN("SKIPPED: Blender's glTF importer needs numpy (Debian: apt-get install python3-numpy)");
+    return;
+  }
+  CHECK(rc == 0);
+  CHECK(out.find("PUPPETRY_BLENDER_OK") != std::string::npos);
+}
