@@ -7,6 +7,13 @@
 //        [--noise M] [--jitter S] [--dropouts PER_S] [--seed N] [--scale S] [--in-place]
 //        [--tilt DEG] [--height M] [--splice ASF AMC PART]
 //   puppetry-record info REC.jsonl
+//   puppetry-record --replay REC.jsonl [--rate R] [--to -|udp:PORT]
+//
+// --replay plays a recording into a live stream (adapters/stream, `puppetry-puppet --stream`):
+// the header line, then each frame line as it is in the file, at the time its "t" says (from
+// the first frame) divided by --rate (default 1 = real time; 0 = as fast as possible), to stdout
+// (--to -, the default) or as one UDP datagram per line to 127.0.0.1:PORT (--to udp:PORT).
+// A reader closing the pipe ends the replay (exit 3).
 //
 // --tracker15 maps the file's joints onto the 15 tracker joints; --rate resamples by timestamp
 // (TrackerResampler: gaps over 0.5 s stay gaps). --tilt/--height place a tilted sensor (the
@@ -19,8 +26,19 @@
 #include <puppetry/input/skeleton_source.hpp>
 #include <puppetry/input/tracker_normaliser.hpp>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -34,7 +52,8 @@ int usage(const std::string& why) {
                "       puppetry-record simulate ASF AMC OUT.jsonl [--set tracker15|kinect_v1|kinect_v2] [--rate HZ]\n"
                "            [--noise M] [--jitter S] [--dropouts PER_S] [--seed N] [--scale S] [--in-place]\n"
                "            [--tilt DEG] [--height M] [--splice ASF AMC PART]\n"
-               "       puppetry-record info REC.jsonl\n");
+               "       puppetry-record info REC.jsonl\n"
+               "       puppetry-record --replay REC.jsonl [--rate R] [--to -|udp:PORT]\n");
   return 1;
 }
 
@@ -55,6 +74,74 @@ std::size_t write(Source& src, const std::string& out, const recording::Header& 
     return rec.record(norm);
   }
   return rec.record(src);
+}
+
+/// --replay: the recording's lines, paced by their "t", to stdout or UDP. Returns the exit status.
+int replay(const std::string& path, double rate, const std::string& to) {
+  if (!(rate >= 0) || !std::isfinite(rate)) throw std::invalid_argument("--rate must be >= 0 (0: as fast as possible)");
+  int sock = -1;
+  if (to.rfind("udp:", 0) == 0) {
+    const double port = number(to.c_str() + 4, "--to udp:PORT");
+    if (!(port >= 1 && port <= 65535) || port != std::floor(port)) throw std::invalid_argument("--to udp:PORT: PORT must be 1..65535");
+    sock = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (sock < 0 || ::connect(sock, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
+      throw Error(to + ": cannot open a UDP socket to 127.0.0.1 (" + std::strerror(errno) + ")");
+  } else if (to != "-") {
+    throw std::invalid_argument("--to is - (stdout) or udp:PORT, not '" + to + "'");
+  }
+  std::signal(SIGPIPE, SIG_IGN);  // a closed pipe is an error return, handled below
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open recording");
+  recording::RecordingSource check(path);  // the header (errors name file and line)
+  std::string s;
+  long line_no = 0, frames = 0, refused = 0;
+  bool have_t0 = false;
+  double t0 = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (std::getline(in, s)) {
+    ++line_no;
+    if (!s.empty() && s.back() == '\r') s.pop_back();
+    if (s.find_first_not_of(" \t") == std::string::npos) continue;
+    if (line_no > 1) {
+      double t;
+      try {
+        t = recording::line::frame_time(recording::line::parse_object(s));
+      } catch (const recording::LineError& e) {
+        throw Error(path + ":" + std::to_string(line_no) + ": " + e.what());
+      }
+      if (!have_t0) t0 = t, have_t0 = true;
+      if (rate > 0)
+        std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                  std::chrono::duration<double>((t - t0) / rate)));
+      ++frames;
+    }
+    if (sock >= 0) {
+      if (::send(sock, s.data(), s.size(), 0) < 0) {
+        if (errno == ECONNREFUSED) ++refused;  // nobody listening (yet): UDP goes on
+        else throw Error(to + ": send failed (" + std::strerror(errno) + ")");
+      }
+    } else {
+      s += '\n';
+      if (std::fwrite(s.data(), 1, s.size(), stdout) != s.size() || (rate > 0 && std::fflush(stdout) != 0)) {
+        std::fprintf(stderr, "puppetry-record: the reader closed the stream after %ld frames\n", frames);
+        return 3;
+      }
+    }
+  }
+  if (sock < 0 && std::fflush(stdout) != 0) {
+    std::fprintf(stderr, "puppetry-record: the reader closed the stream after %ld frames\n", frames);
+    return 3;
+  }
+  if (sock >= 0) ::close(sock);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::fprintf(stderr, "puppetry-record: replayed %ld frames of %s in %.2f s to %s%s\n", frames, path.c_str(), secs,
+               to == "-" ? "stdout" : ("udp 127.0.0.1:" + to.substr(4)).c_str(),
+               refused ? (" (" + std::to_string(refused) + " datagrams refused: nobody listening)").c_str() : "");
+  return 0;
 }
 
 std::size_t write_frames(const datasets::DatasetFrames& d, const std::string& out, bool tracker15, double rate,
@@ -79,6 +166,17 @@ int main(int argc, char** argv) {
   if (a.empty()) return usage("no command");
   try {
     const std::string cmd = a[0];
+    if (cmd == "--replay" || cmd == "replay") {
+      if (a.size() < 2) return usage("--replay needs a recording");
+      double rate = 1.0;
+      std::string to = "-";
+      for (std::size_t i = 2; i < a.size(); ++i) {
+        if (a[i] == "--rate" && i + 1 < a.size()) rate = number(a[++i].c_str(), "--rate");
+        else if (a[i] == "--to" && i + 1 < a.size()) to = a[++i];
+        else return usage("unknown option '" + a[i] + "'");
+      }
+      return replay(a[1], rate, to);
+    }
     if (cmd == "info") {
       if (a.size() != 2) return usage("info takes one recording");
       recording::RecordingSource src(a[1]);

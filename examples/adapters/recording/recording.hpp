@@ -236,6 +236,162 @@ class Recorder {
   std::size_t frames_ = 0;
 };
 
+/// A line the per-line parsers below reject. The message says what is wrong, not where:
+/// RecordingSource prefixes "<file>:<line>: ", the live stream (adapters/stream) "line N: ".
+struct LineError : Error {
+  using Error::Error;
+};
+
+/// What a frame line carries besides its TrackerFrame.
+struct FrameExtras {
+  std::array<Eigen::Quaterniond, TrackerFrame::kMaxJoints> q;  ///< valid when has_q
+  bool has_q = false;
+  int body = 0;
+};
+
+// Per-line parsers, shared by RecordingSource and the live stream (adapters/stream/stream.hpp).
+// Each throws LineError; they keep no state between lines.
+namespace line {
+
+/// One line as a JSON object.
+inline nlohmann::json parse_object(const std::string& s) {
+  try {
+    nlohmann::json j = nlohmann::json::parse(s);
+    if (!j.is_object()) throw LineError("not a JSON object");
+    return j;
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for number overflow
+    throw LineError(std::string("bad JSON: ") + e.what());
+  }
+}
+
+inline bool number_or_null(const nlohmann::json& v) { return v.is_number() || v.is_null(); }
+inline double as_double(const nlohmann::json& v) {
+  return v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>();
+}
+
+/// True when the object is a header line (it has a "format" key).
+inline bool is_header(const nlohmann::json& j) { return j.contains("format"); }
+
+/// The header (the first line of a recording).
+inline Header header(const nlohmann::json& h) {
+  Header out;
+  if (!h.contains("format") || h["format"] != kFormatName)
+    throw LineError("not a puppetry recording (header \"format\" must be \"puppetry-recording\")");
+  if (!h.contains("version") || !h["version"].is_number_integer()) throw LineError("header has no integer \"version\"");
+  if (h["version"].get<long long>() != kVersion)
+    throw LineError("unsupported version " + h["version"].dump() + " (this reader knows version 1)");
+  if (!h.contains("joints") || !h["joints"].is_array()) throw LineError("header has no \"joints\" array");
+  const auto& jn = h["joints"];
+  if (jn.empty() || jn.size() > static_cast<std::size_t>(TrackerFrame::kMaxJoints))
+    throw LineError("header has " + std::to_string(jn.size()) + " joints (1..32 allowed)");
+  out.joints = JointSet{};
+  out.joints.name = h.contains("joint_set") && h["joint_set"].is_string() ? h["joint_set"].get<std::string>() : "";
+  if (out.joints.name.empty()) throw LineError("header has no \"joint_set\" name");
+  for (const auto& n : jn) {
+    if (!n.is_string()) throw LineError("header \"joints\" must hold strings");
+    out.joints.joints.push_back(n.get<std::string>());
+  }
+  const int n = out.joints.size();
+  if (h.contains("parents")) {
+    const auto& p = h["parents"];
+    if (!p.is_array() || static_cast<int>(p.size()) != n)
+      throw LineError("header \"parents\" must hold one integer per joint (" + std::to_string(n) + ")");
+    for (const auto& v : p) {
+      if (!v.is_number_integer()) throw LineError("header \"parents\" must hold integers");
+      const long long pj = v.is_number_unsigned() && v.get<unsigned long long>() > 1000000ull ? 1000000ll : v.get<long long>();
+      if (pj < -1 || pj >= n) throw LineError("header parent index " + v.dump() + " is out of range");
+      out.joints.parents.push_back(static_cast<int>(pj));
+    }
+  } else {
+    out.joints.parents.assign(static_cast<std::size_t>(n), -1);
+  }
+  if (!h.contains("rate") || !h["rate"].is_number() || !(h["rate"].get<double>() > 0) ||
+      !std::isfinite(h["rate"].get<double>()))
+    throw LineError("header \"rate\" must be a positive number");
+  out.rate = h["rate"].get<double>();
+  out.source = h.contains("source") && h["source"].is_string() ? h["source"].get<std::string>() : "";
+  out.has_floor = false;
+  if (h.contains("floor")) {
+    const auto& fl = h["floor"];
+    if (!fl.is_array() || fl.size() != 4) throw LineError("header \"floor\" must be [a,b,c,d]");
+    for (int k = 0; k < 4; ++k) {
+      if (!fl[k].is_number()) throw LineError("header \"floor\" must hold numbers");
+      out.floor[k] = fl[k].get<double>();
+    }
+    out.has_floor = true;
+  }
+  return out;
+}
+
+/// A frame line's "t" (finite seconds).
+inline double frame_time(const nlohmann::json& j) {
+  if (!j.contains("t")) throw LineError("frame has no \"t\"");
+  if (!j["t"].is_number()) throw LineError("frame \"t\" is not a number");
+  const double t = j["t"].get<double>();
+  if (!std::isfinite(t)) throw LineError("frame \"t\" is not finite");
+  return t;
+}
+
+/// The rest of a frame line ("p", "c", "q", "body") over `joints`; f.time = t. On a throw, f and
+/// x may be partly written.
+inline void frame(const nlohmann::json& j, double t, const JointSet& joints, TrackerFrame& f, FrameExtras& x) {
+  const int n = joints.size();
+  if (!j.contains("p") || !j["p"].is_array()) throw LineError("frame has no \"p\" array");
+  const auto& p = j["p"];
+  if (static_cast<int>(p.size()) != n)
+    throw LineError("wrong joint count: " + std::to_string(p.size()) + " positions for " + std::to_string(n) + " joints");
+  f.time = t;
+  f.joint_count = n;
+  for (int k = 0; k < n; ++k) {
+    const auto& v = p[k];
+    if (!v.is_array() || v.size() != 3 || !number_or_null(v[0]) || !number_or_null(v[1]) || !number_or_null(v[2]))
+      throw LineError("position of joint " + std::to_string(k) + " ('" + joints.joints[k] + "') is not [x,y,z] of numbers");
+    f.position[k] = Eigen::Vector3d(as_double(v[0]), as_double(v[1]), as_double(v[2]));
+  }
+  if (j.contains("c")) {
+    const auto& c = j["c"];
+    if (!c.is_array() || static_cast<int>(c.size()) != n)
+      throw LineError("wrong joint count: " + std::to_string(c.is_array() ? c.size() : 0) + " confidences for " +
+                      std::to_string(n) + " joints");
+    for (int k = 0; k < n; ++k) {
+      if (!c[k].is_number()) throw LineError("confidence of joint " + std::to_string(k) + " is not a number");
+      const double cv = c[k].get<double>();
+      if (!(cv >= 0.0 && cv <= 1.0)) throw LineError("confidence of joint " + std::to_string(k) + " is outside [0,1]");
+      f.confidence[k] = static_cast<float>(cv);
+    }
+  } else {
+    for (int k = 0; k < n; ++k) f.confidence[k] = 1.0f;
+  }
+  for (int k = n; k < TrackerFrame::kMaxJoints; ++k) {
+    f.position[k] = Eigen::Vector3d::Zero();
+    f.confidence[k] = 0.0f;
+  }
+  x.has_q = false;
+  if (j.contains("q")) {
+    const auto& q = j["q"];
+    if (!q.is_array() || static_cast<int>(q.size()) != n)
+      throw LineError("wrong joint count: \"q\" must hold one [w,x,y,z] per joint (" + std::to_string(n) + ")");
+    for (int k = 0; k < n; ++k) {
+      const auto& v = q[k];
+      if (!v.is_array() || v.size() != 4 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number() ||
+          !v[3].is_number())
+        throw LineError("orientation of joint " + std::to_string(k) + " is not [w,x,y,z] of numbers");
+      x.q[k] = Eigen::Quaterniond(v[0].get<double>(), v[1].get<double>(), v[2].get<double>(), v[3].get<double>());
+    }
+    x.has_q = true;
+  }
+  x.body = 0;
+  if (j.contains("body")) {
+    const auto& b = j["body"];
+    if (!b.is_number_integer() || (b.is_number_unsigned() && b.get<unsigned long long>() > 2147483647ull) ||
+        (!b.is_number_unsigned() && (b.get<long long>() < -2147483647ll || b.get<long long>() > 2147483647ll)))
+      throw LineError("frame \"body\" is not a 32-bit integer");
+    x.body = static_cast<int>(b.get<long long>());
+  }
+}
+
+}  // namespace line
+
 /// What RecordingSource does with a frame whose t is below the previous frame's.
 enum class Backwards { kError, kDrop };
 struct PlaybackOptions {
@@ -263,8 +419,8 @@ class RecordingSource {
   const JointSet& joints() const { return header_.joints; }
   double nominal_rate() const { return header_.rate; }
   /// Orientations of the last frame, or nullptr when its line had no "q".
-  const Eigen::Quaterniond* orientations() const { return has_q_ ? q_.data() : nullptr; }
-  int body() const { return body_; }
+  const Eigen::Quaterniond* orientations() const { return x_.has_q ? x_.q.data() : nullptr; }
+  int body() const { return x_.body; }
   /// 1-based line number of the last frame read.
   int line() const { return line_no_; }
   /// Frames skipped because their time went backwards (Backwards::kDrop).
@@ -286,21 +442,6 @@ class RecordingSource {
     throw Error(path_ + ":" + std::to_string(line_no_) + ": " + what);
   }
 
-  nlohmann::json parse_line(const std::string& s) const {
-    try {
-      nlohmann::json j = nlohmann::json::parse(s);
-      if (!j.is_object()) fail("not a JSON object");
-      return j;
-    } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for number overflow
-      fail(std::string("bad JSON: ") + e.what());
-    }
-  }
-
-  static bool number_or_null(const nlohmann::json& v) { return v.is_number() || v.is_null(); }
-  static double as_double(const nlohmann::json& v) {
-    return v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>();
-  }
-
   void read_header() {
     std::string s;
     if (!std::getline(*in_, s)) {
@@ -309,125 +450,31 @@ class RecordingSource {
     }
     line_no_ = 1;
     if (!s.empty() && s.back() == '\r') s.pop_back();
-    const nlohmann::json h = parse_line(s);
-    if (!h.contains("format") || h["format"] != kFormatName)
-      fail("not a puppetry recording (header \"format\" must be \"puppetry-recording\")");
-    if (!h.contains("version") || !h["version"].is_number_integer())
-      fail("header has no integer \"version\"");
-    if (h["version"].get<long long>() != kVersion)
-      fail("unsupported version " + h["version"].dump() + " (this reader knows version 1)");
-    if (!h.contains("joints") || !h["joints"].is_array()) fail("header has no \"joints\" array");
-    const auto& jn = h["joints"];
-    if (jn.empty() || jn.size() > static_cast<std::size_t>(TrackerFrame::kMaxJoints))
-      fail("header has " + std::to_string(jn.size()) + " joints (1..32 allowed)");
-    header_.joints = JointSet{};
-    header_.joints.name = h.contains("joint_set") && h["joint_set"].is_string() ? h["joint_set"].get<std::string>() : "";
-    if (header_.joints.name.empty()) fail("header has no \"joint_set\" name");
-    for (const auto& n : jn) {
-      if (!n.is_string()) fail("header \"joints\" must hold strings");
-      header_.joints.joints.push_back(n.get<std::string>());
-    }
-    const int n = header_.joints.size();
-    if (h.contains("parents")) {
-      const auto& p = h["parents"];
-      if (!p.is_array() || static_cast<int>(p.size()) != n)
-        fail("header \"parents\" must hold one integer per joint (" + std::to_string(n) + ")");
-      for (const auto& v : p) {
-        if (!v.is_number_integer()) fail("header \"parents\" must hold integers");
-        const long long pj = v.is_number_unsigned() && v.get<unsigned long long>() > 1000000ull ? 1000000ll : v.get<long long>();
-        if (pj < -1 || pj >= n) fail("header parent index " + v.dump() + " is out of range");
-        header_.joints.parents.push_back(static_cast<int>(pj));
-      }
-    } else {
-      header_.joints.parents.assign(static_cast<std::size_t>(n), -1);
-    }
-    if (!h.contains("rate") || !h["rate"].is_number() || !(h["rate"].get<double>() > 0) ||
-        !std::isfinite(h["rate"].get<double>()))
-      fail("header \"rate\" must be a positive number");
-    header_.rate = h["rate"].get<double>();
-    header_.source = h.contains("source") && h["source"].is_string() ? h["source"].get<std::string>() : "";
-    header_.has_floor = false;
-    if (h.contains("floor")) {
-      const auto& fl = h["floor"];
-      if (!fl.is_array() || fl.size() != 4) fail("header \"floor\" must be [a,b,c,d]");
-      for (int k = 0; k < 4; ++k) {
-        if (!fl[k].is_number()) fail("header \"floor\" must hold numbers");
-        header_.floor[k] = fl[k].get<double>();
-      }
-      header_.has_floor = true;
+    try {
+      header_ = line::header(line::parse_object(s));
+    } catch (const LineError& e) {
+      fail(e.what());
     }
   }
 
   bool parse_frame(const std::string& s, TrackerFrame& f) {
-    const nlohmann::json j = parse_line(s);
-    const int n = header_.joints.size();
-    if (!j.contains("t")) fail("frame has no \"t\"");
-    if (!j["t"].is_number()) fail("frame \"t\" is not a number");
-    const double t = j["t"].get<double>();
-    if (!std::isfinite(t)) fail("frame \"t\" is not finite");
-    if (have_time_ && t < last_time_) {
-      if (opt_.backwards == Backwards::kDrop) {
-        ++dropped_;
-        return false;
+    try {
+      const nlohmann::json j = line::parse_object(s);
+      const double t = line::frame_time(j);
+      if (have_time_ && t < last_time_) {
+        if (opt_.backwards == Backwards::kDrop) {
+          ++dropped_;
+          return false;
+        }
+        fail("time goes backwards (t=" + j["t"].dump() + " after " + nlohmann::json(last_time_).dump() + ")");
       }
-      fail("time goes backwards (t=" + j["t"].dump() + " after " + nlohmann::json(last_time_).dump() + ")");
+      line::frame(j, t, header_.joints, f, x_);
+      last_time_ = t;
+      have_time_ = true;
+      return true;
+    } catch (const LineError& e) {
+      fail(e.what());
     }
-    if (!j.contains("p") || !j["p"].is_array()) fail("frame has no \"p\" array");
-    const auto& p = j["p"];
-    if (static_cast<int>(p.size()) != n)
-      fail("wrong joint count: " + std::to_string(p.size()) + " positions for " + std::to_string(n) + " joints");
-    f.time = t;
-    f.joint_count = n;
-    for (int k = 0; k < n; ++k) {
-      const auto& v = p[k];
-      if (!v.is_array() || v.size() != 3 || !number_or_null(v[0]) || !number_or_null(v[1]) || !number_or_null(v[2]))
-        fail("position of joint " + std::to_string(k) + " ('" + header_.joints.joints[k] +
-             "') is not [x,y,z] of numbers");
-      f.position[k] = Eigen::Vector3d(as_double(v[0]), as_double(v[1]), as_double(v[2]));
-    }
-    if (j.contains("c")) {
-      const auto& c = j["c"];
-      if (!c.is_array() || static_cast<int>(c.size()) != n)
-        fail("wrong joint count: " + std::to_string(c.is_array() ? c.size() : 0) + " confidences for " +
-             std::to_string(n) + " joints");
-      for (int k = 0; k < n; ++k) {
-        if (!c[k].is_number()) fail("confidence of joint " + std::to_string(k) + " is not a number");
-        const double cv = c[k].get<double>();
-        if (!(cv >= 0.0 && cv <= 1.0)) fail("confidence of joint " + std::to_string(k) + " is outside [0,1]");
-        f.confidence[k] = static_cast<float>(cv);
-      }
-    } else {
-      for (int k = 0; k < n; ++k) f.confidence[k] = 1.0f;
-    }
-    for (int k = n; k < TrackerFrame::kMaxJoints; ++k) {
-      f.position[k] = Eigen::Vector3d::Zero();
-      f.confidence[k] = 0.0f;
-    }
-    has_q_ = false;
-    if (j.contains("q")) {
-      const auto& q = j["q"];
-      if (!q.is_array() || static_cast<int>(q.size()) != n)
-        fail("wrong joint count: \"q\" must hold one [w,x,y,z] per joint (" + std::to_string(n) + ")");
-      for (int k = 0; k < n; ++k) {
-        const auto& v = q[k];
-        if (!v.is_array() || v.size() != 4 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number() ||
-            !v[3].is_number())
-          fail("orientation of joint " + std::to_string(k) + " is not [w,x,y,z] of numbers");
-        q_[k] = Eigen::Quaterniond(v[0].get<double>(), v[1].get<double>(), v[2].get<double>(), v[3].get<double>());
-      }
-      has_q_ = true;
-    }
-    body_ = 0;
-    if (j.contains("body")) {
-      const auto& b = j["body"];
-      if (!b.is_number_integer() || (b.is_number_unsigned() && b.get<unsigned long long>() > 2147483647ull) ||
-          (!b.is_number_unsigned() && (b.get<long long>() < -2147483647ll || b.get<long long>() > 2147483647ll)))
-        fail("frame \"body\" is not a 32-bit integer");
-      body_ = static_cast<int>(b.get<long long>());
-    }
-    last_time_ = t;
-    have_time_ = true;
-    return true;
   }
 
   std::unique_ptr<std::ifstream> file_;
@@ -439,9 +486,7 @@ class RecordingSource {
   int dropped_ = 0;
   bool have_time_ = false;
   double last_time_ = 0.0;
-  bool has_q_ = false;
-  int body_ = 0;
-  std::array<Eigen::Quaterniond, TrackerFrame::kMaxJoints> q_;
+  FrameExtras x_;
 };
 
 /// A whole recording in memory (offline use).
