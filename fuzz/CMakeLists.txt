@@ -9,7 +9,7 @@ endif()
 
 set(PUPPETRY_FUZZ_TARGETS asf amc bvh clip_index utkinect msr_action3d mimicry)
 if(TARGET puppetry::json)
-  list(APPEND PUPPETRY_FUZZ_TARGETS labels_json recording)
+  list(APPEND PUPPETRY_FUZZ_TARGETS labels_json recording stream)
 else()
   message(STATUS "puppetry: nlohmann-json not found; labels_json and recording fuzzers skipped")
 endif()

@@ -15,6 +15,7 @@
 #include <adapters/datasets/datasets.hpp>
 #if __has_include(<nlohmann/json.hpp>)
 #include <adapters/recording/recording.hpp>
+#include <adapters/stream/stream.hpp>
 #include <puppetry/io/labels_json.hpp>
 #define PUPPETRY_FUZZ_HAVE_JSON 1
 #endif
@@ -226,6 +227,46 @@ inline void run_recording(const std::uint8_t* data, std::size_t size) {
     }
   } catch (const puppetry::Error&) {
   }
+}
+
+inline void run_stream(const std::uint8_t* data, std::size_t size) {
+  // First byte: chunk size (1..64 bytes, or whole) and line cap (64 B or 64 KiB), datagram mode.
+  const unsigned mode = size > 0 ? data[0] : 0;
+  if (size > 0) ++data, --size;
+  puppetry::stream::StreamOptions opt;
+  opt.max_line = (mode & 0x40) ? 64 : (1u << 16);
+  opt.restart_after = 3;
+  opt.message = [](const std::string&) {};
+  const bool datagrams = (mode & 0x80) != 0;
+  const std::size_t chunk = (mode & 0x3f) ? (mode & 0x3f) : size + 1;
+  puppetry::stream::RecordingLineDecoder dec;
+  double last = -INFINITY;
+  long frames = 0;
+  auto sink = [&](const puppetry::stream::StreamFrame& s) {
+    const puppetry::TrackerFrame& f = s.frame;
+    ++frames;
+    if (f.joint_count != dec.joints().size()) violated("stream", "joint_count differs from the joint set");
+    if (!std::isfinite(f.time) || f.time < last) violated("stream", "time not finite or decreasing");
+    if (f.time - last > opt.max_jump + 1.0 + 1e-9 && frames > 1) violated("stream", "time jumps beyond max_jump");
+    last = f.time;
+    for (int j = 0; j < f.joint_count; ++j) {
+      if (!f.position[j].allFinite()) violated("stream", "non-finite position");
+      if (!(f.confidence[j] >= 0.0f && f.confidence[j] <= 1.0f)) violated("stream", "confidence outside [0,1]");
+    }
+    if (s.extras.has_q)
+      for (int j = 0; j < f.joint_count; ++j)
+        if (!(std::fabs(s.extras.q[j].norm() - 1.0) < 1e-6)) violated("stream", "orientation not a unit quaternion");
+  };
+  puppetry::stream::StreamParser<puppetry::stream::RecordingLineDecoder> p(dec, opt, sink, "fuzz");
+  for (std::size_t at = 0; at < size; at += chunk) {
+    const std::size_t n = std::min(chunk, size - at);
+    p.feed(reinterpret_cast<const char*>(data) + at, n);
+    if (datagrams) p.end_of_datagram();
+  }
+  p.finish();
+  const auto& st = p.stats();
+  if (st.frames != frames) violated("stream", "frame count differs from the frames delivered");
+  if (st.frames + st.rejected() + st.headers > st.lines) violated("stream", "more outcomes than lines");
 }
 #endif
 

@@ -10,12 +10,14 @@
 //   puppetry-puppet SOURCE --teach CLASS [--teach-seconds S] [--teach-from T] --out TEACH.jsonl
 //   SOURCE: --recording FILE | --kinect-dataset FORMAT FILE |
 //           --performer-asf ASF --performer-amc AMC [--splice PART=AMC] [--scale S] [--noise SIGMA] [--seed N] |
-//           --openni [URI]
+//           --openni [URI] | --stream -|udp:PORT [--stream-timeout S] [--stream-overflow drop|block]
 #include "puppet.hpp"
+
+#include <adapters/stream/stream.hpp>
+#include <csignal>
 
 #ifdef PUPPETRY_HAVE_NITE2
 #include <adapters/openni/openni_source.hpp>
-#include <csignal>
 #endif
 
 #include <algorithm>
@@ -36,7 +38,10 @@ const char* kUsage =
     "       puppetry-puppet SOURCE --teach CLASS [--teach-seconds S] [--teach-from T] --out TEACH.jsonl\n"
     "  SOURCE: --recording FILE | --kinect-dataset utkinect|msr-action3d FILE |\n"
     "          --performer-asf ASF --performer-amc AMC [--splice PART=AMC] [--scale S] [--noise SIGMA] [--seed N] |\n"
-    "          --openni [URI]   (live OpenNI2/NiTE2 sensor or .oni file; Ctrl-C ends the take)\n"
+    "          --openni [URI]   (live OpenNI2/NiTE2 sensor or .oni file; Ctrl-C ends the take) |\n"
+    "          --stream -|udp:PORT   (live JSON-lines frames in the recording format on stdin or UDP 127.0.0.1:PORT,\n"
+    "          docs/stream.md; ends at EOF, Ctrl-C or --stream-timeout S (default 10) without frames;\n"
+    "          --stream-overflow drop (default: the oldest frame goes when the puppet falls behind) | block)\n"
     "  --database  clip index (default: data/demo/INDEX.tsv of the source tree); --clips DIR = DIR/INDEX.tsv\n"
     "  --labels    paper mode: active / constrained joints (default: data/labels/paper.json)\n"
     "  --mimicry   performer-space training examples (repeatable): a MIMICRY.tsv-format index of tracker\n"
@@ -52,6 +57,8 @@ const char* kUsage =
 
 struct Args {
   std::string source, recording, format, file, asf, amc, splice, uri, labels;
+  std::string stream, stream_overflow = "drop";
+  double stream_timeout = 10.0;
   std::vector<std::string> mimicry, examples;
   bool no_mimicry = false;
   std::string teach;
@@ -92,6 +99,9 @@ Args parse(int argc, char** argv) {
     else if (f == "--noise") a.noise = number(f, value(i));
     else if (f == "--seed") a.seed = static_cast<unsigned long long>(number(f, value(i)));
     else if (f == "--openni") { set_source("openni"); if (i + 1 < argc && argv[i + 1][0] != '-') a.uri = argv[++i]; }
+    else if (f == "--stream") { set_source("stream"); a.stream = value(i); }
+    else if (f == "--stream-timeout") a.stream_timeout = number(f, value(i));
+    else if (f == "--stream-overflow") a.stream_overflow = value(i);
     else if (f == "--database") a.database = value(i);
     else if (f == "--clips") a.database = (fs::path(value(i)) / "INDEX.tsv").string();
     else if (f == "--labels") a.labels = value(i);
@@ -110,7 +120,7 @@ Args parse(int argc, char** argv) {
     else if (f == "--quiet") a.quiet = true;
     else throw Error("unknown argument '" + f + "'");
   }
-  if (a.source.empty()) throw Error("no performer given (--recording, --kinect-dataset, --performer-asf/--performer-amc or --openni)");
+  if (a.source.empty()) throw Error("no performer given (--recording, --kinect-dataset, --performer-asf/--performer-amc, --openni or --stream)");
   if (a.source == "performer" && (a.asf.empty() || a.amc.empty())) throw Error("--performer-asf and --performer-amc go together");
   if (a.source != "performer" && (!a.splice.empty() || a.scale != 1.0 || a.noise != 0.0))
     throw Error("--splice, --scale and --noise apply to the simulated performer (--performer-asf/--performer-amc)");
@@ -118,6 +128,8 @@ Args parse(int argc, char** argv) {
   if (a.mode != "default" && a.mode != "paper") throw Error("--mode is 'default' or 'paper', not '" + a.mode + "'");
   if (a.format != "" && a.format != "utkinect" && a.format != "msr-action3d")
     throw Error("--kinect-dataset: format is 'utkinect' or 'msr-action3d', not '" + a.format + "'");
+  if (a.stream_overflow != "drop" && a.stream_overflow != "block")
+    throw Error("--stream-overflow is 'drop' or 'block', not '" + a.stream_overflow + "'");
   if (!(a.calibrate_seconds >= 1.0 && a.calibrate_seconds <= 30.0)) throw Error("--calibrate: SECONDS must be in [1, 30]");
   if (!a.teach.empty()) {
     const auto m = puppet::motion_names();
@@ -246,6 +258,27 @@ int live(const Args& a, F&& f) {
 #endif
 }
 
+/// Runs f(stream, stop) on the live JSON-lines stream (--stream): the same MappedSource ->
+/// FollowedBody -> NormalisedSource path as files (puppet::drain). Ctrl-C sets stop.
+template <class F>
+int streamed(const Args& a, F&& f) {
+  static volatile std::sig_atomic_t stop = 0;
+  std::signal(SIGINT, [](int) { stop = 1; });
+  stream::StreamOptions o;
+  o.timeout = a.stream_timeout;
+  o.start_timeout = std::max(120.0, a.stream_timeout);
+  o.overflow = a.stream_overflow == "block" ? stream::Overflow::kBlock : stream::Overflow::kDropOldest;
+  o.interrupted = [] { return stop != 0; };
+  stream::StreamSource<> src(a.stream, o);
+  std::fprintf(stderr, "puppetry-puppet: listening on %s\n", src.name().c_str());
+  MappedSource<stream::StreamSource<>> mapped(src);
+  FollowedBody<MappedSource<stream::StreamSource<>>> one(mapped);
+  NormalisedSource<FollowedBody<MappedSource<stream::StreamSource<>>>> in(one);
+  const int rc = f(in, [] { return stop != 0; });
+  std::fprintf(stderr, "puppetry-puppet: stream %s\n", src.summary().c_str());
+  return rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -273,6 +306,7 @@ int main(int argc, char** argv) {
         PerformanceStream st{perf.get()};
         return teach(a, st, perf->name, never);
       }
+      if (a.source == "stream") return streamed(a, [&](auto& in, auto stop) { return teach(a, in, "stream " + a.stream, stop); });
       return live(a, [&](auto& in, auto stop) { return teach(a, in, "OpenNI2/NiTE2 live", stop); });
     }
     // 3. Offline: the database, the recogniser, the character's motion library.
@@ -311,6 +345,8 @@ int main(int argc, char** argv) {
         PerformanceStream st{perf.get()};
         return play(a, *db, std::move(recogniser), st, perf->name, perf->truth_path, perf->frames.back().time, never);
       }
+      if (a.source == "stream")
+        return streamed(a, [&](auto& in, auto stop) { return play(a, *db, std::move(recogniser), in, "stream " + a.stream, "", 0.0, stop); });
       return live(a, [&](auto& in, auto stop) { return play(a, *db, std::move(recogniser), in, "OpenNI2/NiTE2 live", "", 0.0, stop); });
     };
     if (a.mode == "paper") {

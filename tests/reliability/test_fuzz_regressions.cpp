@@ -59,4 +59,5 @@ TEST_CASE("fuzz regressions: labels_json", "[reliability][fuzz]") {
 TEST_CASE("fuzz regressions: recording", "[reliability][fuzz]") {
   CHECK(replay("recording", puppetry_fuzz::run_recording) > 0);
 }
+TEST_CASE("fuzz regressions: stream", "[reliability][fuzz]") { CHECK(replay("stream", puppetry_fuzz::run_stream) > 0); }
 #endif

@@ -75,6 +75,9 @@ class RecordingLineDecoder {
  public:
   explicit RecordingLineDecoder(JointSet fallback = tracker_joint_set(), double fallback_rate = 30.0)
       : fallback_(std::move(fallback)), fallback_rate_(fallback_rate) {}
+  RecordingLineDecoder(RecordingLineDecoder&& o) noexcept
+      : fallback_(std::move(o.fallback_)), fallback_rate_(o.fallback_rate_), header_(std::move(o.header_)),
+        ready_(o.ready_.load()), assumed_(o.assumed_) {}
 
   LineKind decode(const std::string& s, StreamFrame& out) {
     const nlohmann::json j = recording::line::parse_object(s);
@@ -551,6 +554,11 @@ class StreamSource {
   }
   std::string summary() const { return name_ + ": " + summary_text(stats()); }
   bool timed_out() const { return timed_out_; }
+  /// True once the reader has stopped (EOF, error, stop()): what is queued is all there will be.
+  bool reader_done() const {
+    std::lock_guard<std::mutex> lock(ready_m_);
+    return reader_done_;
+  }
   /// Stops reading; next() returns false from then on.
   void stop() {
     ended_ = true;
