@@ -9,7 +9,7 @@ endif()
 
 set(PUPPETRY_FUZZ_TARGETS asf amc bvh clip_index utkinect msr_action3d mimicry)
 if(TARGET puppetry::json)
-  list(APPEND PUPPETRY_FUZZ_TARGETS labels_json recording mediapipe k4abt)
+  list(APPEND PUPPETRY_FUZZ_TARGETS labels_json recording mediapipe k4abt stream)
 else()
   message(STATUS "puppetry: nlohmann-json not found; labels_json, recording, mediapipe and k4abt fuzzers skipped")
 endif()

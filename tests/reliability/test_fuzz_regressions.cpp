@@ -63,4 +63,5 @@ TEST_CASE("fuzz regressions: mediapipe", "[reliability][fuzz]") {
   CHECK(replay("mediapipe", puppetry_fuzz::run_mediapipe) > 0);
 }
 TEST_CASE("fuzz regressions: k4abt", "[reliability][fuzz]") { CHECK(replay("k4abt", puppetry_fuzz::run_k4abt) > 0); }
+TEST_CASE("fuzz regressions: stream", "[reliability][fuzz]") { CHECK(replay("stream", puppetry_fuzz::run_stream) > 0); }
 #endif
