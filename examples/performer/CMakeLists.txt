@@ -6,3 +6,9 @@ target_compile_definitions(puppetry-kinect-eval PRIVATE PUPPETRY_KINECT_EVAL_DEF
 if(NOT MSVC)
   target_compile_options(puppetry-kinect-eval PRIVATE -Wall -Wextra)
 endif()
+
+# puppetry-tracker-noise: the tracker model's measured noise floor (issue 12 item 2).
+add_executable(puppetry-tracker-noise puppetry_tracker_noise.cpp)
+target_link_libraries(puppetry-tracker-noise PRIVATE puppetry::puppetry)
+target_include_directories(puppetry-tracker-noise PRIVATE ${PUPPETRY_SOURCE_DIR}/examples)
+target_compile_definitions(puppetry-tracker-noise PRIVATE PUPPETRY_KINECT_EVAL_DEFAULT_DATA="${PUPPETRY_DEFAULT_DATA}")

@@ -18,6 +18,8 @@ const char* kUsage =
     "  --proportions          map each subject's standing pose onto the CMU idle pose (off by default)\n"
     "  ablation: --no-tilt --no-heading-filter --no-height-filter --no-examples\n"
     "            --no-standing-examples --no-performer-thresholds --no-hysteresis\n"
+    "  --tracker-model        simulated tracker copies of the CMU clips in training, thresholds calibrated on them\n"
+    "  --tracker-copies N     copies per clip [1]; --tracker-noise F noise x F [1]; --tracker-tilt DEG [2]\n"
     "  --percentile Q         per-part threshold quantile on the tracker windows [0.99]\n"
     "  --slack S              per-part threshold factor [1]\n"
     "  --off S                hysteresis: seconds back within threshold before the clip drives a part [0.6]\n"
@@ -108,6 +110,10 @@ int main(int argc, char** argv) {
       else if (o == "--no-standing-examples") opt.standing_examples = false;
       else if (o == "--no-performer-thresholds") opt.performer_thresholds = false;
       else if (o == "--no-hysteresis") opt.hysteresis.enabled = false;
+      else if (o == "--tracker-model") opt.tracker_model = true;
+      else if (o == "--tracker-copies") opt.tracker_copies.copies = static_cast<int>(num(o, val()));
+      else if (o == "--tracker-noise") opt.tracker.noise_scale = num(o, val());
+      else if (o == "--tracker-tilt") opt.tracker.tilt_sd_deg = num(o, val());
       else if (o == "--percentile") opt.threshold_percentile = num(o, val());
       else if (o == "--slack") opt.threshold_slack = num(o, val());
       else if (o == "--off") opt.hysteresis.off = num(o, val());
@@ -138,10 +144,10 @@ int main(int argc, char** argv) {
     std::printf("puppetry-kinect-eval: leave-one-subject-out over %zu Kinect subjects, window %.0f ms, %.1f s\n",
                 r.subjects.size(), opt.config.window_ms, r.seconds);
     std::printf("steps: tilt %s, proportions %s, heading filter %s, height filter %s, examples %s, standing examples %s, "
-                "performer thresholds %s (q %.3f x %.2f), hysteresis %s (on %.2f s, off %.2f s)\n",
+                "tracker model %s (%d copies, noise x %.2f), performer thresholds %s (q %.3f x %.2f), hysteresis %s (on %.2f s, off %.2f s)\n",
                 opt.tilt ? "on" : "off", opt.proportions ? "on" : "off", opt.stabilise_heading ? "on" : "off",
                 opt.stabilise_height ? "on" : "off", opt.examples ? "on" : "off", opt.standing_examples ? "on" : "off",
-                opt.performer_thresholds ? "on" : "off", opt.threshold_percentile, opt.threshold_slack,
+                opt.tracker_model ? "on" : "off", opt.tracker_copies.copies, opt.tracker.noise_scale, opt.performer_thresholds ? "on" : "off", opt.threshold_percentile, opt.threshold_slack,
                 opt.hysteresis.enabled ? "on" : "off", opt.hysteresis.on, opt.hysteresis.off);
     for (const auto& [person, c] : r.calibrations)
       std::printf("  calibration %-20s %4d frames  tilt %5.1f deg  size ratio %.2f%s%s\n", person.c_str(), c.frames,

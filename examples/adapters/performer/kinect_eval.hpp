@@ -10,6 +10,7 @@
 #include <adapters/performer/mimicry_examples.hpp>
 
 #include <puppetry/input/performer_space.hpp>
+#include <puppetry/input/tracker_model.hpp>
 #include <puppetry/recognition/heading_features.hpp>
 #include <puppetry/recognition/motion_database.hpp>
 #include <puppetry/recognition/performer_examples.hpp>
@@ -41,6 +42,9 @@ struct KinectEvalOptions {
   bool examples = true;           ///< other subjects' mimicry examples in training
   bool standing_examples = true;  ///< UTKinect standing frames as idle examples
   bool performer_thresholds = true;  ///< per-part thresholds from the tracker windows
+  bool tracker_model = false;     ///< simulated tracker copies of the CMU clips in training (tracker_model.hpp)
+  TrackerModel tracker;
+  TrackerCopyOptions tracker_copies;
   double threshold_percentile = 0.99;
   double threshold_slack = 1.0;
   PartHysteresisOptions hysteresis;  // on 0.3 s, off 0.6 s
@@ -142,13 +146,17 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
   const int run_lo = cmu.motion_index("run_forward"), run_hi = cmu.motion_index("run_left");
   const int walk_lo = cmu.motion_index("walk_forward"), walk_hi = cmu.motion_index("walk_left");
   const int idle_m = cmu.motion_index("idle");
+  MotionDatabase<HeadingFeatures> base = cmu;
+  std::vector<int> tracker_clips;
+  if (opt.tracker_model) tracker_clips = add_tracker_copies(base, opt.tracker, opt.tracker_copies);
   for (const auto& subject : set.subjects()) {
     if (!opt.only_subjects.empty() &&
         std::find(opt.only_subjects.begin(), opt.only_subjects.end(), subject) == opt.only_subjects.end())
       continue;
     if (opt.progress) std::fprintf(stderr, "\rfold %s   ", subject.c_str());
-    MotionDatabase<HeadingFeatures> db = cmu;
+    MotionDatabase<HeadingFeatures> db = base;
     std::vector<std::uint8_t> perf(db.clips.size(), 0);
+    for (int c : tracker_clips) perf[static_cast<std::size_t>(c)] = 1;
     if (opt.examples) {
       ExampleOptions eo;
       eo.standing_as_idle = opt.standing_examples;
@@ -161,7 +169,7 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
     for (int w = 0; w < static_cast<int>(db.windows.size()); ++w)
       if (db.windows[static_cast<std::size_t>(w)].label >= 0) train.push_back(w);
     auto model = std::make_shared<RecogniserModel>(train_recogniser(db, train, opt.config));
-    if (opt.examples && opt.performer_thresholds)
+    if ((opt.examples || opt.tracker_model) && opt.performer_thresholds)
       calibrate_performer_thresholds(*model, db, perf, opt.threshold_percentile, opt.threshold_slack);
     Recogniser<> rec(model);
     KinectScores sc;

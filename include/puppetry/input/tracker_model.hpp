@@ -1,0 +1,195 @@
+// puppetry — tracker model (offline): what a body tracker delivers of a motion, applied to the
+// database's clean 15-joint frames so the recogniser's per-part and DM thresholds can be
+// calibrated in tracker space (issue 12 item 2; DESIGN.md "Real trackers"; paper Sect. 6.1, the
+// Kinect performer). The defaults are MEASURED on the shared Kinect recordings (UTKinect + MSR
+// Action3D standing / still frames, puppetry-tracker-noise; values and command in
+// docs/tracker-model.md).
+//
+// One simulated copy of a clip (simulate_tracker), each defect from its own seeded stream:
+//   size     the whole body scaled about the floor point under the root by s ~ N(1, height_sd)
+//            (clamped to +-2.5 sd): adults of different heights;
+//   bones    every limb segment (upper arm, forearm, thigh, shank; left and right alike) and the
+//            neck-head segment scaled by its own factor ~ N(1, bone_sd), the chain rebuilt from
+//            the root (tracker_joint_parent) as PerformerCalibration::apply does;
+//   tilt     the residual sensor tilt the standing calibration leaves: a rotation about the
+//            sensor's x axis by N(0, tilt_sd_deg) about the floor point under the root;
+//   noise    per joint and axis an AR(1) process (the measured standing spectra are red: most
+//            of the variance is below 3 Hz), n_k = a n_{k-1} + sqrt(1 - a^2) sd e_k, sd and a
+//            per joint and axis as measured (joint_noise, joint_ar1);
+//   dropouts per limb joint (never the torso: the real pipeline resets on it), spans start at
+//            `dropout_rate` per second and last an exponential time of mean
+//            `dropout_duration`; the joint holds its last position at confidence 0.
+// add_tracker_copies() adds `copies` simulated copies of every clip of a MotionDatabase as
+// performer clips (add_frames: tracker examples keep their root travel, as real walks do), each
+// under the subject of the clip it copies, so calibrate_performer_thresholds() compares a copy
+// with the other subjects' windows only. Returns the clips added.
+#pragma once
+
+#include <puppetry/core/tracker_frame.hpp>
+#include <puppetry/input/performer_simulator.hpp>
+#include <puppetry/input/performer_space.hpp>
+#include <puppetry/recognition/motion_database.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace puppetry {
+
+/// The tracker defects; defaults measured on the shared Kinect v1 recordings (see the header).
+struct TrackerModel {
+  /// Per TrackerJoint and axis (x, y, z after tilt correction), sd of the standing residual, m.
+  std::array<Eigen::Vector3d, kTrackerJointCount> joint_noise;
+  /// Per TrackerJoint and axis, lag-1 autocorrelation of that residual at 30 Hz.
+  std::array<Eigen::Vector3d, kTrackerJointCount> joint_ar1;
+  double rate = 30.0;          ///< the frames' rate (the AR(1) coefficients are per frame at 30 Hz)
+  double height_sd = 0.06;     ///< relative sd of body size
+  double bone_sd = 0.05;       ///< relative sd of each limb segment's length
+  double tilt_sd_deg = 2.0;    ///< residual tilt after the standing calibration, degrees
+  double dropout_rate = 0.0;   ///< spans per limb joint per second
+  double dropout_duration = 0.2;
+  double noise_scale = 1.0;    ///< multiplies joint_noise (ablation)
+
+  TrackerModel() {
+    // puppetry-tracker-noise (docs/tracker-model.md): standing frames of UTKinect + still frames
+    // of MSR Action3D, per-run mean removed, mm. Head, neck, shoulders, elbows, hands, torso,
+    // hips, knees, feet.
+    static const double sd[kTrackerJointCount][3] = {
+        {6, 4, 8},  {5, 3, 7},  {7, 4, 9},  {7, 4, 9},  {11, 8, 13}, {11, 8, 13}, {16, 13, 18}, {16, 13, 18},
+        {5, 3, 7},  {6, 3, 8},  {6, 3, 8},  {7, 5, 10}, {7, 5, 10},  {10, 7, 13}, {10, 7, 13}};
+    for (int j = 0; j < kTrackerJointCount; ++j) {
+      joint_noise[static_cast<std::size_t>(j)] = Eigen::Vector3d(sd[j][0], sd[j][1], sd[j][2]) * 1e-3;
+      joint_ar1[static_cast<std::size_t>(j)] = Eigen::Vector3d::Constant(0.85);
+    }
+  }
+};
+
+namespace detail {
+/// The limb segment group of joint j (its bone from the parent), -1 for trunk joints: the same
+/// factor for left and right.
+inline int bone_group(int j) {
+  switch (j) {
+    case kHead: return 0;
+    case kLeftElbow: case kRightElbow: return 1;
+    case kLeftHand: case kRightHand: return 2;
+    case kLeftKnee: case kRightKnee: return 3;
+    case kLeftFoot: case kRightFoot: return 4;
+    default: return -1;
+  }
+}
+}  // namespace detail
+
+/// One simulated tracker copy of `clean` (15 TrackerJoints at model.rate, one stretch). Offline.
+inline std::vector<TrackerFrame> simulate_tracker(const std::vector<TrackerFrame>& clean, const TrackerModel& model,
+                                                  std::uint64_t seed) {
+  detail::Rng body(seed * 8 + 1), noise(seed * 8 + 2), drop(seed * 8 + 3);
+  auto gauss_clamped = [&](double sd) { return sd * std::clamp(body.normal(), -2.5, 2.5); };
+  const double s = 1.0 + gauss_clamped(model.height_sd);
+  double bone[5];
+  for (double& b : bone) b = 1.0 + gauss_clamped(model.bone_sd);
+  const double tilt = gauss_clamped(model.tilt_sd_deg) * 3.14159265358979323846 / 180.0;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  double floor_y = 0;
+  if (!clean.empty()) {
+    floor_y = std::numeric_limits<double>::infinity();
+    for (const auto& f : clean) floor_y = std::min({floor_y, f.position[kLeftFoot].y(), f.position[kRightFoot].y()});
+  }
+  std::array<Eigen::Vector3d, kTrackerJointCount> n;
+  for (int j = 0; j < kTrackerJointCount; ++j)
+    for (int a = 0; a < 3; ++a) n[static_cast<std::size_t>(j)][a] = model.noise_scale * model.joint_noise[static_cast<std::size_t>(j)][a] * noise.normal();
+  std::array<double, kTrackerJointCount> drop_until;
+  drop_until.fill(-1.0);
+  std::vector<TrackerFrame> out(clean.size());
+  const double dt = 1.0 / model.rate;
+  for (std::size_t k = 0; k < clean.size(); ++k) {
+    const TrackerFrame& in = clean[k];
+    TrackerFrame& f = out[k];
+    f = in;
+    if (in.joint_count < kTrackerJointCount) continue;
+    // bones: rebuild the chain from the root
+    for (int j : detail::tracker_chain_order()) {
+      const int p = tracker_joint_parent(j);
+      if (p < 0) continue;
+      const int g = detail::bone_group(j);
+      const Eigen::Vector3d v = in.position[j] - in.position[p];
+      f.position[j] = f.position[p] + (g >= 0 ? bone[g] : 1.0) * v;
+    }
+    // size and tilt about the floor point under the root
+    const Eigen::Vector3d fp(in.position[kTorso].x(), floor_y, in.position[kTorso].z());
+    for (int j = 0; j < kTrackerJointCount; ++j) f.position[j] = fp + R * (s * (f.position[j] - fp));
+    // noise (AR(1)) and dropouts
+    for (int j = 0; j < kTrackerJointCount; ++j) {
+      auto& nj = n[static_cast<std::size_t>(j)];
+      for (int a = 0; a < 3; ++a) {
+        const double r = model.joint_ar1[static_cast<std::size_t>(j)][a];
+        const double sd = model.noise_scale * model.joint_noise[static_cast<std::size_t>(j)][a];
+        nj[a] = r * nj[a] + std::sqrt(std::max(0.0, 1.0 - r * r)) * sd * noise.normal();
+      }
+      f.position[j] += nj;
+      f.confidence[j] = 1.0f;
+      if (j == kTorso || model.dropout_rate <= 0) continue;
+      const double t = static_cast<double>(k) * dt;
+      if (t >= drop_until[static_cast<std::size_t>(j)] && drop.uniform() < model.dropout_rate * dt)
+        drop_until[static_cast<std::size_t>(j)] = t - model.dropout_duration * std::log(drop.uniform());
+      if (t < drop_until[static_cast<std::size_t>(j)] && k > 0) {
+        f.position[j] = out[k - 1].position[j];
+        f.confidence[j] = 0.0f;
+      }
+    }
+  }
+  return out;
+}
+
+/// Options of add_tracker_copies.
+struct TrackerCopyOptions {
+  int copies = 1;                 ///< simulated copies per clip
+  std::uint64_t seed = 1;
+  bool stabilise = true;          ///< run each copy through a PerformerStabiliser, as real input is
+  StabiliserOptions stabiliser;
+  std::string subject_suffix;     ///< appended to the copied clip's subject ("" = the same subject)
+};
+
+/// Adds simulated tracker copies of the database clips `clips` (every clip of a database motion
+/// that is not itself a tracker example when empty) as performer clips; mark the returned clips
+/// in the performer_clip vector of calibrate_performer_thresholds(). Offline.
+template <class Features>
+std::vector<int> add_tracker_copies(MotionDatabase<Features>& db, const TrackerModel& model, const TrackerCopyOptions& opt = {},
+                                    std::vector<int> clips = {}) {
+  if (clips.empty())
+    for (int c = 0; c < static_cast<int>(db.clips.size()); ++c)
+      if (db.clips[static_cast<std::size_t>(c)].in_place) clips.push_back(c);
+  std::vector<int> added;
+  for (int copy = 0; copy < opt.copies; ++copy)
+    for (int c : clips) {
+      const DatabaseClip src = db.clips[static_cast<std::size_t>(c)];  // copy: add_frames may reallocate
+      std::vector<TrackerFrame> f = simulate_tracker(src.frames, model, opt.seed * 1000003ull + static_cast<std::uint64_t>(copy) * 7919ull + static_cast<std::uint64_t>(c));
+      if (opt.stabilise) {
+        PerformerStabiliser st(opt.stabiliser);
+        for (auto& x : f) st.apply(x);
+      }
+      // per source label run, so segments of other motions keep their labels
+      std::size_t a = 0;
+      int part = 0;
+      while (a < f.size()) {
+        const int la = src.source_label[static_cast<std::size_t>(db.source_frame(src, static_cast<int>(a)))];
+        const bool oa = src.source_outside[static_cast<std::size_t>(db.source_frame(src, static_cast<int>(a)))] != 0;
+        std::size_t b = a + 1;
+        while (b < f.size() && src.source_label[static_cast<std::size_t>(db.source_frame(src, static_cast<int>(b)))] == la) ++b;
+        if (b - a >= 2 && (la >= 0 || oa)) {
+          db.add_frames(src.name + "~tracker" + std::to_string(copy) + "#" + std::to_string(part++), src.subject + opt.subject_suffix,
+                        la >= 0 ? la : kLabelNone, std::vector<TrackerFrame>(f.begin() + static_cast<long>(a), f.begin() + static_cast<long>(b)), la < 0);
+          added.push_back(static_cast<int>(db.clips.size()) - 1);
+        }
+        a = b;
+      }
+    }
+  return added;
+}
+
+}  // namespace puppetry
