@@ -10,7 +10,7 @@ raw_motion), so filter lag = decided - raw. A change not reached before the segm
 "missed". With --parts, HC segments must also match user_parts.
 
   scripts/lag-report.py build/demo/timeline.json data/demo/performer.tsv [--hold 0.3] [--parts]
-  scripts/lag-report.py TIMELINE --first-recognised MODE [--motion M] [--parts P]
+  scripts/lag-report.py TIMELINE --first-recognised MODE [--motion M] [--want-parts P]
        (the spliced-arm case: time from the first frame recognised as anything but DM to the
         first frame in MODE/M/P)
 Prints a table and the median; exit 0.
@@ -94,19 +94,24 @@ def main(argv):
         tl = json.load(f)
     if first:
         t_rec = next((e["t"] for e in tl if e["raw_mode"] != "DM"), None)
-        t_dec = None
-        for e in tl:
-            if e["mode"] != first or (motion_want and e["motion"] != motion_want):
-                continue
-            if parts_want and ",".join(e.get("user_parts", [])) != parts_want:
-                continue
-            t_dec = e["t"]
-            break
-        if t_rec is None or t_dec is None:
-            print("first recognised frame %s, first %s frame %s: not reached" % (t_rec, first, t_dec))
-            return 0
-        print("first recognised frame %.2f s, first %s%s%s frame %.2f s: lag %.2f s" % (
-            t_rec, first, " " + motion_want if motion_want else "", " " + parts_want if parts_want else "", t_dec, t_dec - t_rec))
+
+        def first_at(exact):
+            for e in tl:
+                if e["mode"] != first or (motion_want and e["motion"] != motion_want):
+                    continue
+                up = e.get("user_parts", [])
+                if parts_want and (",".join(up) != parts_want if exact else not set(parts_want.split(",")) <= set(up)):
+                    continue
+                return e["t"]
+            return None
+        what = first + (" " + motion_want if motion_want else "")
+        for exact in ([False, True] if parts_want else [True]):
+            t_dec = first_at(exact)
+            w = what + ((" parts = " if exact else " parts include ") + parts_want if parts_want else "")
+            if t_rec is None or t_dec is None:
+                print("first recognised frame %s, first %s frame: not reached" % (t_rec, w))
+            else:
+                print("first recognised frame %.2f s, first %s frame %.2f s: lag %.2f s" % (t_rec, w, t_dec, t_dec - t_rec))
         return 0
     truth = read_truth(args[1])
     lags, raws = [], []

@@ -2,7 +2,8 @@
 // per TrackerJoint and axis, the standard deviation, lag-1 autocorrelation and spectrum of the
 // residual on the shared Kinect recordings' still stretches (UTKinect standing frames, MSR
 // Action3D still frames; 15 joints at 30 Hz after each person's tilt correction, the
-// recogniser's input), each run of >= 1 s with its mean removed; plus the share of untracked
+// recogniser's input), each run of >= 1 s with its mean removed: the torso's absolute position
+// (body sway + the tracker's common error), every other joint relative to the torso; plus the share of untracked
 // joint frames (dropouts) and the resampler's gaps. Prints a table and the C++ initialiser of
 // TrackerModel's defaults.
 //   puppetry-tracker-noise [--mimicry MIMICRY.tsv] [--min-run FRAMES]
@@ -79,11 +80,17 @@ int main(int argc, char** argv) {
           ++runs;
           auto& A = acc[r.format];
           for (int j = 0; j < kTrackerJointCount; ++j) {
+            // the torso absolute (the body's sway and the tracker's common error), every other
+            // joint relative to the torso (what the limb's shape sees)
+            auto at = [&](std::size_t q) -> Eigen::Vector3d {
+              const auto& f = p.frames[q];
+              return j == kTorso ? f.position[j] : Eigen::Vector3d(f.position[j] - f.position[kTorso]);
+            };
             Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-            for (std::size_t q = k; q < e; ++q) mean += p.frames[q].position[j];
+            for (std::size_t q = k; q < e; ++q) mean += at(q);
             mean /= n;
             std::vector<Eigen::Vector3d> res(static_cast<std::size_t>(n));
-            for (int q = 0; q < n; ++q) res[static_cast<std::size_t>(q)] = p.frames[k + static_cast<std::size_t>(q)].position[j] - mean;
+            for (int q = 0; q < n; ++q) res[static_cast<std::size_t>(q)] = at(k + static_cast<std::size_t>(q)) - mean;
             Acc& a = A[static_cast<std::size_t>(j)];
             for (int q = 0; q < n; ++q) {
               for (int x = 0; x < 3; ++x) a.ss[x] += res[static_cast<std::size_t>(q)][x] * res[static_cast<std::size_t>(q)][x];
@@ -107,7 +114,7 @@ int main(int argc, char** argv) {
         k = e;
       }
     }
-    std::printf("puppetry-tracker-noise: %ld still runs of >= %d frames (%s), residual about each run's mean, after tilt correction\n",
+    std::printf("puppetry-tracker-noise: %ld still runs of >= %d frames (%s), residual about each run's mean (torso absolute, every other joint relative to the torso), after tilt correction\n",
                 runs, min_run, mim.c_str());
     for (const auto& [fmt, t] : tracked)
       std::printf("  %-12s untracked joint frames %.3f %%, resampler gaps %ld in %ld frames\n", fmt.c_str(), 100.0 * t[0] / std::max(1L, t[1]),

@@ -13,9 +13,10 @@
 //            the root (tracker_joint_parent) as PerformerCalibration::apply does;
 //   tilt     the residual sensor tilt the standing calibration leaves: a rotation about the
 //            sensor's x axis by N(0, tilt_sd_deg) about the floor point under the root;
-//   noise    per joint and axis an AR(1) process (the measured standing spectra are red: most
-//            of the variance is below 3 Hz), n_k = a n_{k-1} + sqrt(1 - a^2) sd e_k, sd and a
-//            per joint and axis as measured (joint_noise, joint_ar1);
+//   noise    per joint and axis an AR(1) process (the measured standing spectra are red: about
+//            80 % of the variance is below 1 Hz), n_k = a n_{k-1} + sqrt(1 - a^2) sd e_k, sd and
+//            a per joint and axis as measured (joint_noise, joint_ar1); the torso's process
+//            moves the whole body, every other joint's is added relative to it;
 //   dropouts per limb joint (never the torso: the real pipeline resets on it), spans start at
 //            `dropout_rate` per second and last an exponential time of mean
 //            `dropout_duration`; the joint holds its last position at confidence 0.
@@ -37,6 +38,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -44,7 +46,9 @@ namespace puppetry {
 
 /// The tracker defects; defaults measured on the shared Kinect v1 recordings (see the header).
 struct TrackerModel {
-  /// Per TrackerJoint and axis (x, y, z after tilt correction), sd of the standing residual, m.
+  /// Per TrackerJoint and axis (x, y, z after tilt correction), sd of the standing residual, m:
+  /// the torso's is absolute and moves every joint (sway, the tracker's common error); every
+  /// other joint's is relative to the torso.
   std::array<Eigen::Vector3d, kTrackerJointCount> joint_noise;
   /// Per TrackerJoint and axis, lag-1 autocorrelation of that residual at 30 Hz.
   std::array<Eigen::Vector3d, kTrackerJointCount> joint_ar1;
@@ -57,15 +61,19 @@ struct TrackerModel {
   double noise_scale = 1.0;    ///< multiplies joint_noise (ablation)
 
   TrackerModel() {
-    // puppetry-tracker-noise (docs/tracker-model.md): standing frames of UTKinect + still frames
-    // of MSR Action3D, per-run mean removed, mm. Head, neck, shoulders, elbows, hands, torso,
-    // hips, knees, feet.
+    // puppetry-tracker-noise (docs/tracker-model.md): UTKinect standing frames + MSR Action3D
+    // still frames, 42 runs of >= 1 s, each run's mean removed; the torso absolute, every other
+    // joint relative to the torso. sd in mm per axis (x, y, z), lag-1 autocorrelation at 30 Hz.
     static const double sd[kTrackerJointCount][3] = {
-        {6, 4, 8},  {5, 3, 7},  {7, 4, 9},  {7, 4, 9},  {11, 8, 13}, {11, 8, 13}, {16, 13, 18}, {16, 13, 18},
-        {5, 3, 7},  {6, 3, 8},  {6, 3, 8},  {7, 5, 10}, {7, 5, 10},  {10, 7, 13}, {10, 7, 13}};
+        {9, 3, 10},  {4, 3, 4},   {6, 4, 13},  {6, 4, 16}, {12, 10, 24}, {16, 12, 28}, {29, 18, 32}, {24, 21, 37},
+        {16, 5, 16}, {5, 3, 9},   {7, 3, 7},   {12, 6, 14}, {11, 7, 12}, {18, 9, 19},  {16, 7, 16}};
+    static const double r[kTrackerJointCount][3] = {
+        {0.95, 0.95, 0.95}, {0.96, 0.96, 0.95}, {0.96, 0.96, 0.96}, {0.96, 0.95, 0.97}, {0.96, 0.95, 0.96},
+        {0.97, 0.95, 0.96}, {0.96, 0.94, 0.96}, {0.95, 0.95, 0.96}, {0.96, 0.95, 0.96}, {0.97, 0.95, 0.96},
+        {0.96, 0.95, 0.95}, {0.96, 0.94, 0.95}, {0.96, 0.95, 0.96}, {0.95, 0.94, 0.95}, {0.94, 0.94, 0.95}};
     for (int j = 0; j < kTrackerJointCount; ++j) {
       joint_noise[static_cast<std::size_t>(j)] = Eigen::Vector3d(sd[j][0], sd[j][1], sd[j][2]) * 1e-3;
-      joint_ar1[static_cast<std::size_t>(j)] = Eigen::Vector3d::Constant(0.85);
+      joint_ar1[static_cast<std::size_t>(j)] = Eigen::Vector3d(r[j][0], r[j][1], r[j][2]);
     }
   }
 };
@@ -131,7 +139,10 @@ inline std::vector<TrackerFrame> simulate_tracker(const std::vector<TrackerFrame
         const double sd = model.noise_scale * model.joint_noise[static_cast<std::size_t>(j)][a];
         nj[a] = r * nj[a] + std::sqrt(std::max(0.0, 1.0 - r * r)) * sd * noise.normal();
       }
-      f.position[j] += nj;
+    }
+    for (int j = 0; j < kTrackerJointCount; ++j) {
+      f.position[j] += n[static_cast<std::size_t>(j)];
+      if (j != kTorso) f.position[j] += n[kTorso];
       f.confidence[j] = 1.0f;
       if (j == kTorso || model.dropout_rate <= 0) continue;
       const double t = static_cast<double>(k) * dt;

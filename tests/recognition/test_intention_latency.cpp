@@ -1,0 +1,121 @@
+// IntentionFilter latency (issue 12 item 3): a change of motion that the raw output first shows
+// as "HC of the new motion" (the window straddles two motions) is confirmed on the motion's
+// evidence, a mode / parts refinement of the held motion confirms faster, and steady input with
+// flicker still changes at most once per 3 s. No allocation per frame.
+#include "alloc_counter.hpp"
+
+#include <puppetry/recognition/intention_filter.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <random>
+
+using namespace puppetry;
+
+namespace {
+constexpr double kDt = 1.0 / 30;
+Intention mc(int m) {
+  Intention i;
+  i.mode = Mode::MC;
+  i.motion = m;
+  i.user_parts = 0;
+  return i;
+}
+Intention hc(int m, BodyPartMask p) {
+  Intention i = mc(m);
+  i.mode = Mode::HC;
+  i.user_parts = p;
+  return i;
+}
+const BodyPartMask kArm = BodyPartMask(1u << kBodyRightArm), kArms = BodyPartMask(kArm | (1u << kBodyLeftArm));
+
+/// Seconds from the first frame of `after` to the decided MC of motion 1, for a transition from
+/// 2 s of MC 0 through `hc_frames` frames of HC 1 (both arms) to MC 1.
+double transition_lag(const IntentionFilterOptions& o, int hc_frames) {
+  IntentionFilter f(o);
+  for (int k = 0; k < 60; ++k) f.update(mc(0), kDt);
+  int k = 0;
+  for (;; ++k) {
+    const Intention raw = k < hc_frames ? hc(1, kArms) : mc(1);
+    const Intention& out = f.update(raw, kDt);
+    if (out.mode == Mode::MC && out.motion == 1) break;
+    if (k > 300) return 1e9;
+  }
+  return k * kDt;
+}
+
+/// Decided changes over `seconds` of steady `base` with random flicker: each frame, with
+/// probability `p`, a burst of 1-`max_burst` frames of another state (DM, another motion, the
+/// same motion with other performer parts).
+int steady_changes(const IntentionFilterOptions& o, const Intention& base, double seconds, double p, int max_burst, unsigned seed) {
+  IntentionFilter f(o);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const Intention others[4] = {Intention{}, mc(2), hc(base.motion, kArms), hc(3, kArm)};
+  f.update(base, kDt);
+  Intention last = f.current();
+  int changes = 0, burst = 0;
+  Intention b;
+  for (int k = 0; k < static_cast<int>(seconds / kDt); ++k) {
+    if (burst == 0 && u(rng) < p) {
+      burst = 1 + static_cast<int>(rng() % static_cast<unsigned>(max_burst));
+      b = others[rng() % 4];
+    }
+    const Intention& out = f.update(burst > 0 ? b : base, kDt);
+    if (burst > 0) --burst;
+    if (out.mode != last.mode || out.motion != last.motion || out.user_parts != last.user_parts) ++changes;
+    last = out;
+  }
+  return changes;
+}
+}  // namespace
+
+TEST_CASE("intention filter latency: the new motion's HC frames count toward its confirmation", "[filter][latency]") {
+  IntentionFilterOptions on, off;
+  off.motion_evidence = false;
+  // 6 frames (0.2 s) of HC of the new motion, then MC of it: with motion evidence MC is decided
+  // confirm_fast after its first frame; without, the HC is taken first and MC waits for dwell.
+  const double with = transition_lag(on, 6), without = transition_lag(off, 6);
+  INFO("lag with motion evidence " << with << " s, without " << without << " s");
+  CHECK(with <= 6 * kDt + on.confirm_fast + kDt);
+  CHECK(with < without - 0.15);
+  // A clean change (no HC frames) still needs the full confirm.
+  CHECK(transition_lag(on, 0) == Approx(on.confirm).margin(kDt + 1e-9));
+}
+
+TEST_CASE("intention filter latency: a refinement of the held motion confirms in refine_confirm", "[filter][latency]") {
+  IntentionFilter f;
+  for (int k = 0; k < 60; ++k) f.update(mc(1), kDt);
+  int frames = 0;
+  while (f.update(hc(1, kArm), kDt).mode != Mode::HC) ++frames;
+  CHECK(frames * kDt == Approx(f.options().refine_confirm).margin(kDt + 1e-9));
+  CHECK(f.current().user_parts == kArm);
+  // right after, another refinement waits for refine_dwell
+  frames = 0;
+  while (f.update(mc(1), kDt).mode != Mode::MC) ++frames;
+  CHECK(frames * kDt == Approx(f.options().refine_dwell).margin(kDt + 1e-9));
+}
+
+TEST_CASE("intention filter latency: steady input with flicker changes at most once per 3 s", "[filter][latency]") {
+  const IntentionFilterOptions o;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    // 30 s; a flicker burst (1-2 frames) starts on 15 % of frames; MC walk and HC walk + arm.
+    const int a = steady_changes(o, mc(1), 30.0, 0.15, 2, seed);
+    const int b = steady_changes(o, hc(1, kArm), 30.0, 0.15, 2, seed);
+    INFO("seed " << seed << ": " << a << " changes on MC, " << b << " on HC in 30 s");
+    CHECK(a <= 10);
+    CHECK(b <= 10);
+    // single-frame flicker never changes the decision
+    CHECK(steady_changes(o, mc(1), 30.0, 0.3, 1, seed) == 0);
+  }
+}
+
+TEST_CASE("intention filter latency: no allocation per frame", "[filter][latency][alloc]") {
+  IntentionFilter f;
+  int k = 0;
+  const double per_call = puppetry_rec_test::allocations_per_call([&] {
+    const Intention raw = (k++ / 7) % 2 ? hc(1, kArm) : mc(k % 3);
+    f.update(raw, kDt);
+  }, 300);
+  CHECK(per_call == 0.0);
+}
