@@ -134,6 +134,22 @@ TEST_CASE("rig binding: hands, feet and head within 3 cm of the CMU character on
   }
 }
 
+TEST_CASE("rig binding: the convention is detected from the rig's names and binds the humanoid bones", "[rig]") {
+  const asf::Asf a = asf::read_asf((kDemo / "demo.asf").string());
+  std::vector<Pose> poses = demo_clip_poses(a);
+  poses.resize(std::min<std::size_t>(poses.size(), 1500));
+  for (const auto& r : rigs(a.skeleton)) {
+    INFO(r.convention);
+    CHECK(humanoid_convention_name(detect_humanoid_convention(names_of(r.rig))) == r.convention);
+    RigBinding b(a.skeleton, r.rig);  // the humanoid table's bones only: no fingers bound
+    CHECK(worst_error(b, r, poses) < 0.03);
+  }
+  // a rig without a required bone: named in the error
+  author::AuthoredRig r = author::mixamo_style_rig(a.skeleton);
+  r.rig.names[static_cast<std::size_t>(r.rig.find("mixamorig:LeftForeArm"))] = "mixamorig:LeftElbowThing";
+  CHECK_THROWS_WITH(RigBinding(a.skeleton, r.rig), Catch::Contains("LeftForeArm"));
+}
+
 TEST_CASE("rig binding: a VRM rig (T-pose, no rest rotations) takes the character's bone rotations, twist included", "[rig]") {
   const asf::Asf a = asf::read_asf((kDemo / "demo.asf").string());
   const std::vector<Pose> poses = demo_clip_poses(a);

@@ -17,6 +17,7 @@
 // Construction (offline) may allocate; apply() writes into caller spans and allocates nothing.
 #pragma once
 
+#include <puppetry/core/humanoid.hpp>
 #include <puppetry/core/pose.hpp>
 #include <puppetry/core/skeleton.hpp>
 
@@ -98,6 +99,38 @@ struct RigPose {
 /// One bound bone: character joint (by name) -> rig joint (by name).
 using BoneBinding = std::pair<std::string, std::string>;
 
+/// The rig's joint names and hierarchy as a Skeleton (for the humanoid name tables; offsets are
+/// the rest translations, in the parents' rest frames). Offline.
+inline Skeleton names_of(const EngineRig& rig) {
+  Skeleton s;
+  for (int j = 0; j < rig.size(); ++j) {
+    s.names.push_back(rig.names[static_cast<std::size_t>(j)]);
+    s.parents.push_back(rig.parents[static_cast<std::size_t>(j)]);
+    s.offsets.push_back(rig.rest_translation[static_cast<std::size_t>(j)]);
+    s.tips.push_back(Eigen::Vector3d::Zero());
+  }
+  return s;
+}
+
+/// The bones binding a humanoid rig of naming convention `c` (humanoid.hpp: Mixamo, VRM,
+/// Unreal mannequin, CMU) to a CMU-named character: every humanoid bone both have. A required
+/// humanoid bone the rig lacks is a puppetry::Error naming it. Offline.
+inline std::vector<BoneBinding> humanoid_bone_bindings(const Skeleton& character, const EngineRig& rig, HumanoidConvention c) {
+  const HumanoidMap in_rig = humanoid_bones(names_of(rig), c);
+  const HumanoidMap in_character = humanoid_bones(character, HumanoidConvention::cmu);
+  std::vector<BoneBinding> out;
+  for (int b = 0; b < kHumanoidBoneCount; ++b) {
+    const int r = in_rig[static_cast<std::size_t>(b)], k = in_character[static_cast<std::size_t>(b)];
+    if (r >= 0 && k >= 0) out.push_back({character.names[static_cast<std::size_t>(k)], rig.names[static_cast<std::size_t>(r)]});
+  }
+  return out;
+}
+
+/// humanoid_bone_bindings with the rig's convention detected from its joint names.
+inline std::vector<BoneBinding> humanoid_bone_bindings(const Skeleton& character, const EngineRig& rig) {
+  return humanoid_bone_bindings(character, rig, detect_humanoid_convention(names_of(rig)));
+}
+
 class RigBinding {
  public:
   /// Binds `rig` to `character` through `bones` (character joint name, rig joint name). The
@@ -105,6 +138,15 @@ class RigBinding {
   /// joint that either skeleton lacks, or a rig joint bound twice.
   RigBinding(const Skeleton& character, const EngineRig& rig, const std::vector<BoneBinding>& bones)
       : skel_(character), rig_(rig) {
+    init(bones);
+  }
+  /// Binds a humanoid rig by its naming convention (detected: humanoid_bone_bindings).
+  RigBinding(const Skeleton& character, const EngineRig& rig) : skel_(character), rig_(rig) {
+    init(humanoid_bone_bindings(character, rig));
+  }
+
+ private:
+  void init(const std::vector<BoneBinding>& bones) {
     skel_.validate();
     rig_.validate();
     const int nr = rig_.size(), nc = skel_.size();
@@ -161,6 +203,7 @@ class RigBinding {
     rq_.resize(static_cast<std::size_t>(nr));
   }
 
+ public:
   const Skeleton& character() const { return skel_; }
   const EngineRig& rig() const { return rig_; }
   /// Rig joint bound to the character's root (the hips).
