@@ -120,7 +120,7 @@ Args parse(int argc, char** argv) {
     throw Error("--kinect-dataset: format is 'utkinect' or 'msr-action3d', not '" + a.format + "'");
   if (!(a.calibrate_seconds >= 1.0 && a.calibrate_seconds <= 30.0)) throw Error("--calibrate: SECONDS must be in [1, 30]");
   if (!a.teach.empty()) {
-    const auto m = puppet::motion_names();
+    const auto m = puppet_motions();
     if (std::find(m.begin(), m.end(), a.teach) == m.end()) {
       std::string names;
       for (const auto& n : m) names += (names.empty() ? "" : ", ") + n;
@@ -213,7 +213,7 @@ int play(const Args& a, const puppet::Database& db, R recogniser, Stream& in, co
   fs::create_directories(a.out);
   const fs::path out = fs::absolute(a.out);
   puppet::write_timeline((out / "timeline.json").string(), p.run());
-  puppet::write_character_bvh((out / "character.bvh").string(), db.character, p.run(), 30.0);
+  puppet::write_character_bvh((out / "character.bvh").string(), db.character(), p.run(), 30.0);
   puppet::write_page((out / "index.html").string(), db, p.run(), name + " -> " + fs::path(db.index_path).parent_path().filename().string() +
                      " database (" + a.mode + " recogniser)", truth);
   const puppet::Summary s = puppet::summarise(p.run(), truth);
@@ -280,32 +280,12 @@ int main(int argc, char** argv) {
     if (mimicry.empty() && !a.no_mimicry && fs::exists(fs::path(a.database).parent_path() / "mimicry.jsonl"))
       mimicry.push_back((fs::path(a.database).parent_path() / "mimicry.jsonl").string());
     if (a.no_mimicry) mimicry.clear();
-    const RecogniserConfig cfg = puppet::puppet_config(!mimicry.empty() || !a.examples.empty());
-    const auto db = puppet::load_database(a.database, cfg, !a.quiet);
-    // Performer-space examples (in-place mimicry) enter the training set: --mimicry (a MIMICRY.tsv
-    // index, or a recording with its .tsv; default the mimicry.jsonl beside the index: data/demo
-    // ships one) and --examples (teach takes); the character still plays the clips.
-    for (const auto& m : mimicry) {
-      if (puppet::is_mimicry_index(m)) {
-        const puppet::ExamplesAdded e = puppet::add_mimicry_index_examples(*db, m);
-        if (!a.quiet) {
-          std::printf("puppetry-puppet: --mimicry %s: %d persons, %s; %d other:... rows left out (outside the database)\n",
-                      m.c_str(), e.persons, e.text().c_str(), e.skipped_rows);
-          for (const auto& n : e.notes) std::printf("  %s\n", n.c_str());
-        }
-      } else {
-        const int n = puppet::add_mimicry_examples(*db, m, fs::path(m).replace_extension(".tsv").string());
-        if (!a.quiet) std::printf("puppetry-puppet: %d performer-space example clips from %s\n", n, m.c_str());
-      }
-    }
-    for (const auto& e : a.examples) {
-      const puppet::ExamplesAdded x = puppet::add_teach_examples(*db, e);
-      if (!a.quiet) std::printf("puppetry-puppet: --examples %s: %s\n", e.c_str(), x.text().c_str());
-    }
-    puppet::build_windows(*db, cfg);
+    puppet::ModelFiles files{a.database, mimicry, a.examples, a.mode == "paper" ? PuppetMethod::Paper : PuppetMethod::Default, a.labels};
+    const puppet::Database built = puppet::load_model(files, a.quiet);
+    const puppet::Database* db = &built;
     if (!a.quiet)
-      std::printf("puppetry-puppet: %zu clips, %zu windows, %zu library clips from %s; character %s\n", db->clips.size(),
-                  db->db.windows.size(), db->library.clips.size(), a.database.c_str(), db->character_name.c_str());
+      std::printf("puppetry-puppet: %zu clips, %d windows, %d library clips from %s; character %s\n", db->clips,
+                  db->model->report.windows, db->model->report.library_clips, a.database.c_str(), db->model->character_name.c_str());
     auto run = [&](auto recogniser) {
       if (perf) {
         PerformanceStream st{perf.get()};
@@ -313,11 +293,8 @@ int main(int argc, char** argv) {
       }
       return live(a, [&](auto& in, auto stop) { return play(a, *db, std::move(recogniser), in, "OpenNI2/NiTE2 live", "", 0.0, stop); });
     };
-    if (a.mode == "paper") {
-      const MotionLabels labels = a.labels.empty() ? MotionLabels::paper() : read_labels_json(a.labels);
-      return run(puppet::train_paper(*db, labels, true));
-    }
-    return run(puppet::DefaultRecogniser{Recogniser<>(puppet::train_default(*db, cfg)), &db->pieces, {}});
+    if (a.mode == "paper") return run(db->model->paper_recogniser());
+    return run(db->model->recogniser());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "puppetry-puppet: error: %s\n", e.what());
     if (argc == 1) std::fprintf(stderr, "%s", kUsage);

@@ -2,7 +2,8 @@
 // index becomes the motion database (recogniser training windows) and the character's motion
 // library, a performer (recording, Kinect dataset file, simulated CMU clip or a live sensor)
 // streams through the recogniser and the Controller, and what the character did is written out
-// as timeline.json, character.bvh and the viewer page. Reusable pieces, so puppet.cpp stays short.
+// as timeline.json, character.bvh and the viewer page. The model is the library's (build_puppet);
+// here: the puppet's files and options, the frame loop that records a run, and the outputs.
 #pragma once
 
 #include "figures.hpp"
@@ -12,21 +13,17 @@
 #include <adapters/asf/clip_index.hpp>
 #include <adapters/bvh/bvh.hpp>
 #include <adapters/datasets/datasets.hpp>
-#include <adapters/performer/mimicry_examples.hpp>
-#include <adapters/performer/teach_recording.hpp>
+#include <adapters/performer/puppet_takes.hpp>
 #include <adapters/recording/recording.hpp>
 
+#include <puppetry/build/build_puppet.hpp>
 #include <puppetry/control/controller.hpp>
 #include <puppetry/input/performer_simulator.hpp>
 #include <puppetry/input/performer_space.hpp>
 #include <puppetry/input/skeleton_source.hpp>
 #include <puppetry/input/tracker_normaliser.hpp>
 #include <puppetry/io/labels_json.hpp>
-#include <puppetry/recognition/heading_features.hpp>
-#include <puppetry/recognition/motion_database.hpp>
-#include <puppetry/recognition/paper/paper_recogniser.hpp>
 #include <puppetry/recognition/performer_examples.hpp>
-#include <puppetry/recognition/recogniser.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -44,11 +41,6 @@ namespace puppet {
 
 namespace fs = std::filesystem;
 
-/// The paper's nine motions (Sect. 6.1): the order of database, library and labels.
-inline std::vector<std::string> motion_names() {
-  return {"idle", "walk_forward", "walk_right", "walk_left", "run_forward", "run_right", "run_left", "jump_low", "jump_high"};
-}
-
 // ------------------------------------------------------------------------------------------------
 // Performers
 // ------------------------------------------------------------------------------------------------
@@ -63,171 +55,12 @@ struct Performance {
   std::string truth_path;  ///< performer.tsv-style ground truth ("" when none)
 };
 
+
 /// Maps any skeleton source onto the 15 tracker joints, follows one body and resamples to 30 Hz.
 template <class Source>
 inline void drain(Source& src, Performance& p) {
-  MappedSource<Source> mapped(src);
-  FollowedBody<MappedSource<Source>> one(mapped);
-  NormalisedSource<FollowedBody<MappedSource<Source>>> in(one);
-  TrackerFrame f;
-  while (in.next(f)) {
-    for (int j = 0; j < f.joint_count; ++j)
-      if (!f.position[j].allFinite()) {
-        f.position[j].setZero();
-        f.confidence[j] = 0.0f;
-      }
-    p.frames.push_back(f);
-    p.reset.push_back(in.window_reset() ? 1 : 0);
-  }
+  performer::drain_tracker_frames(src, p.frames, p.reset);
   p.rate = 30.0;
-}
-
-// ------------------------------------------------------------------------------------------------
-// Offline: the database
-// ------------------------------------------------------------------------------------------------
-
-/// A library clip cut from a labelled segment of a database clip (for motion matching: the
-/// recogniser names a database clip and a time in it, the player needs a library clip).
-struct Piece {
-  int db_clip = 0;
-  double t0 = 0, t1 = 0;  ///< seconds in the database clip
-  int motion = 0;
-  int library_clip = 0;
-};
-
-/// Everything built offline from a clip index.
-struct Database {
-  std::string index_path;
-  std::vector<asf::IndexRow> rows;
-  std::vector<Clip> clips;  ///< one per row, as loaded
-  MotionDatabase<HeadingFeatures> db{motion_names(), HeadingFeatures(1)};
-  MotionLibrary library;    ///< labelled segments, per motion (the character plays these)
-  std::vector<Piece> pieces;
-  Skeleton character;       ///< the first row's skeleton
-  std::string character_name;
-  std::vector<std::uint8_t> performer_clip;  ///< per clip of db: from a MIMICRY index (thresholds recalibrated on them)
-};
-
-/// The Retargeter options of the puppet's Controller (Puppet::options()): every joint with a
-/// non-zero confidence counts as tracked.
-inline RetargetOptions puppet_retarget_options() {
-  RetargetOptions o;
-  o.min_confidence = 0.001f;
-  return o;
-}
-
-/// The recogniser configuration of the puppet: the library's defaults; with performer-space
-/// examples in the training set performer_recogniser_config() (whole-window part rule, root
-/// travel block), and as the per-part thresholds are calibrated across "subjects" that include
-/// the in-place examples (wide), DM is decided when 3 of the 6 body parts are out (instead of 4)
-/// and the per-joint speed block weighs 0.5 (instead of 2): measured on the shipped demo
-/// performer, agreement with performer.tsv 60 % -> 71 %, the DM segment 0 % -> 93 %.
-inline RecogniserConfig puppet_config(bool with_examples) {
-  RecogniserConfig c;
-  if (with_examples) {
-    c = performer_recogniser_config();  // whole-window part rule, root travel block on
-    c.dm_out_parts = 3;
-    c.speed_weight = 0.5;
-  }
-  return c;
-}
-
-/// Loads the index and its clips, cuts the labelled segments into the motion library and
-/// builds the recogniser's windows. Throws puppetry::Error naming the index / clip. Offline.
-inline std::unique_ptr<Database> load_database(const std::string& index_path, const RecogniserConfig& cfg,
-                                               bool progress = false) {
-  auto d = std::make_unique<Database>();
-  d->index_path = index_path;
-  if (!fs::exists(index_path)) throw Error(index_path + ": clip index not found");
-  d->db = MotionDatabase<HeadingFeatures>(motion_names(), HeadingFeatures(cfg.parts, 30.0), 30.0);
-  const std::vector<std::string> motions = motion_names();
-  std::vector<std::vector<Clip>> per_motion(motions.size());
-  std::vector<std::vector<Piece>> per_motion_pieces(motions.size());
-  d->rows = asf::add_indexed_clips(d->db, index_path, progress, [&](const asf::IndexRow& r, Clip& c) {
-    const std::size_t k = d->clips.size();
-    if (k == 0) {
-      d->character = c.skeleton;
-      d->character_name = fs::path(r.asf_path).filename().string();
-    }
-    std::vector<asf::Segment> cut = r.segments;
-    if (cut.empty()) cut.push_back({r.cls, 1, c.frame_count()});
-    for (const auto& s : cut) {
-      const std::string cls = s.cls == "jump" ? r.cls : s.cls;
-      int m = -1;
-      for (std::size_t i = 0; i < motions.size(); ++i)
-        if (motions[i] == cls) m = static_cast<int>(i);
-      if (m < 0 || s.last - s.first < static_cast<int>(0.25 * c.fps)) continue;  // other, or too short to play
-      if (c.skeleton.size() != d->character.size()) continue;                     // not playable on the character
-      Clip sub;
-      sub.name = c.name + ":" + cls;
-      sub.skeleton = c.skeleton;
-      sub.fps = c.fps;
-      sub.frames.assign(c.frames.begin() + (s.first - 1), c.frames.begin() + s.last);
-      per_motion[static_cast<std::size_t>(m)].push_back(std::move(sub));
-      per_motion_pieces[static_cast<std::size_t>(m)].push_back({static_cast<int>(k), (s.first - 1) / c.fps, (s.last - 1) / c.fps, m, 0});
-    }
-    d->clips.push_back(std::move(c));
-  });
-  if (d->rows.empty()) throw Error(index_path + ": no clips");
-  int lib_clip = 0;
-  for (std::size_t i = 0; i < motions.size(); ++i) {
-    for (auto& p : per_motion_pieces[i]) {
-      p.library_clip = lib_clip++;
-      d->pieces.push_back(p);
-    }
-    d->library.add_motion(motions[i], std::move(per_motion[i]));
-  }
-  if (d->library.clips.empty()) throw Error(index_path + ": no labelled segment of the nine motions to play");
-  return d;
-}
-
-/// Performer-space training examples (DESIGN.md "Real trackers"; paper Sect. 6.2.2
-/// "personalization"): a recording of a performer mimicking database motions in front of the
-/// tracker, with a performer.tsv-style truth beside it (t0, t1, mode, motion, ...). The take is
-/// calibrated as the Controller calibrates its performer (a Retargeter on the first 15 fully
-/// tracked frames, which must be a neutral stance), so the windows are in the space the
-/// recogniser sees at runtime; every MC segment of a database motion, `margin` seconds trimmed
-/// at both ends, becomes a training clip of that motion (subject "performer-examples"). The
-/// character still plays the database clips. Returns the number of example clips. Offline.
-inline int add_mimicry_examples(Database& d, const std::string& recording_path, const std::string& truth_path,
-                                double margin = 0.4) {
-  if (!fs::exists(recording_path)) throw Error(recording_path + ": mimicry examples not found");
-  if (!fs::exists(truth_path)) throw Error(truth_path + ": labels of the mimicry examples not found");
-  const recording::Recording r = recording::read_recording(recording_path);
-  Performance p;
-  FrameSequence seq = r.sequence();
-  drain(seq, p);
-  std::vector<TrackerFrame> stance;
-  for (const auto& f : p.frames)
-    if (f.all_tracked() && stance.size() < 15) stance.push_back(f);
-  if (stance.size() < 15) throw Error(recording_path + ": fewer than 15 fully tracked frames to calibrate on");
-  Retargeter rt(d.character, cmu_retarget_rig(d.character));
-  rt.calibrate(stance.data(), static_cast<int>(stance.size()));
-  std::vector<TrackerFrame> space(p.frames.size());
-  for (std::size_t k = 0; k < p.frames.size(); ++k) {
-    rt.update(p.frames[k]);
-    TrackerFrame& f = space[k];
-    f.time = p.frames[k].time;
-    f.joint_count = kTrackerJointCount;
-    for (int j = 0; j < kTrackerJointCount; ++j) {
-      f.position[j] = rt.point(j);
-      f.confidence[j] = rt.joint_tracked(j) ? 1.0f : 0.0f;
-    }
-  }
-  int added = 0;
-  for (const auto& seg : viewer::read_truth(truth_path)) {
-    const int m = d.db.motion_index(seg.motion);
-    if (seg.mode != "MC" || m < 0) continue;
-    std::vector<TrackerFrame> cut;
-    for (const auto& f : space)
-      if (f.time >= seg.t0 + margin && f.time <= seg.t1 - margin) cut.push_back(f);
-    if (cut.size() < 20) continue;
-    d.db.add_frames(fs::path(recording_path).stem().string() + "@" + std::to_string(seg.t0), "performer-examples", m,
-                    std::move(cut));
-    ++added;
-  }
-  if (added == 0) throw Error(truth_path + ": no MC segment of a database motion to learn from");
-  return added;
 }
 
 /// Whether `path` is a MIMICRY.tsv-format index (its first line starts "file<TAB>format").
@@ -237,142 +70,109 @@ inline bool is_mimicry_index(const std::string& path) {
   return f && std::getline(f, line) && line.rfind("file\tformat", 0) == 0;
 }
 
-/// Prepared 15-joint frames taken into the recogniser's runtime space: the Controller pushes the
-/// performer in calibrated character space (Retargeter::point), so examples go through a
-/// Retargeter of the character calibrated on `stance` (frames of that person standing). Offline.
-inline PreparedFrames to_recogniser_space(const Database& d, const TrackerFrame* stance, int n, const PreparedFrames& in) {
-  Retargeter rt(d.character, cmu_retarget_rig(d.character), puppet_retarget_options());
-  rt.calibrate(stance, n);
-  PreparedFrames out = in;
-  for (std::size_t k = 0; k < in.size(); ++k) {
-    rt.update(in.frames[k]);
-    TrackerFrame& f = out.frames[k];
-    f.joint_count = kTrackerJointCount;
-    for (int j = 0; j < kTrackerJointCount; ++j) {
-      f.position[j] = rt.point(j);
-      f.confidence[j] = rt.joint_tracked(j) ? 1.0f : 0.0f;
-    }
-  }
-  return out;
-}
 
-/// What an examples option added.
-struct ExamplesAdded {
-  int clips = 0, persons = 0, skipped_rows = 0;
-  long frames = 0;
-  std::map<std::string, long> frames_per_class;
-  std::vector<std::string> notes;
-  std::string text() const {
-    std::string t = std::to_string(clips) + " example clips, " + std::to_string(frames) + " frames (";
-    bool first = true;
-    for (const auto& [c, n] : frames_per_class) {
-      t += (first ? "" : ", ") + c + " " + std::to_string(n);
-      first = false;
-    }
-    return t + ")";
-  }
+// ------------------------------------------------------------------------------------------------
+// Offline: the model (build_puppet over the clip index and the performer examples)
+// ------------------------------------------------------------------------------------------------
+
+/// What the puppet trains on (its command-line options).
+struct ModelFiles {
+  std::string index_path;              ///< clip index (INDEX.tsv)
+  std::vector<std::string> mimicry;    ///< MIMICRY.tsv-format indices, or REC.jsonl with REC.tsv beside
+  std::vector<std::string> examples;   ///< teach recordings
+  PuppetMethod method = PuppetMethod::Default;
+  std::string labels;                  ///< paper labels JSON ("" = MotionLabels::paper())
 };
 
-/// Performer-space examples from a MIMICRY.tsv-format index (the format of
-/// ../shared/data/kinect/MIMICRY.tsv: utkinect / msr-action3d recordings, a class per frame
-/// range): every person is calibrated on their standing frames (performer::calibration_frames:
-/// UTKinect standing between actions, else still frames), every row of a database motion and
-/// every UTKinect standing stretch (as idle) enters the training set in the recogniser's runtime
-/// space, subject = the person. Rows whose class is other:... are motions outside the database:
-/// the puppet trains on database motions only, so they are counted and left out. The clips are
-/// marked in d.performer_clip (train_default recalibrates the per-part / DM thresholds on their
-/// windows across persons). Errors name the index and line (unknown class, missing file). Offline.
-inline ExamplesAdded add_mimicry_index_examples(Database& d, const std::string& tsv) {
-  if (!fs::exists(tsv)) throw Error(tsv + ": mimicry index not found");
-  datasets::check_mimicry_classes(datasets::read_mimicry(tsv), d.db.motions, tsv);
-  const performer::MimicrySet set = performer::load_mimicry(tsv, performer::MimicryOptions{d.db.rate});
-  ExamplesAdded a;
-  std::map<std::string, std::vector<TrackerFrame>> stance;
-  for (const auto& r : set.recordings) {
-    if (!stance.count(r.person)) {
-      stance[r.person] = performer::calibration_frames(set, r.person);
-      ++a.persons;
-    }
-    const auto& st = stance[r.person];
-    PreparedFrames space;
-    try {
-      space = to_recogniser_space(d, st.data(), static_cast<int>(st.size()), r.frames);
-    } catch (const Error& e) {
-      a.notes.push_back(r.file + ": left out (" + e.what() + ")");
-      continue;
-    }
-    std::vector<int> rows_here;
-    for (int i : r.row)
-      if (i >= 0 && std::find(rows_here.begin(), rows_here.end(), i) == rows_here.end()) rows_here.push_back(i);
-    std::vector<int> added;
-    for (int i : rows_here) {
-      const auto& row = set.rows[static_cast<std::size_t>(i)];
-      if (!row.in_database()) {
-        ++a.skipped_rows;
-        continue;
-      }
-      std::vector<std::uint8_t> sel(space.size());
-      for (std::size_t k = 0; k < space.size(); ++k) sel[k] = r.row[k] == i;
-      auto c = add_performer_frames(d.db, r.person + ":" + row.cls + ":" + std::to_string(row.line), r.person,
-                                    d.db.motion_index(row.cls), space, &sel);
-      added.insert(added.end(), c.begin(), c.end());
-    }
-    auto c = add_performer_frames(d.db, r.person + ":standing", r.person, d.db.motion_index("idle"), space, &r.standing);
-    added.insert(added.end(), c.begin(), c.end());
-    d.performer_clip.resize(d.db.clips.size(), 0);
-    for (int k : added) {
-      d.performer_clip[static_cast<std::size_t>(k)] = 1;
-      const DatabaseClip& clip = d.db.clips[static_cast<std::size_t>(k)];
-      ++a.clips;
-      a.frames += static_cast<long>(clip.frames.size());
-      a.frames_per_class[d.db.motions[static_cast<std::size_t>(clip.motion)]] += static_cast<long>(clip.frames.size());
-    }
+/// A built model and where it came from.
+struct Database {
+  std::string index_path;
+  std::shared_ptr<const PuppetModel> model;
+  std::size_t clips = 0;  ///< clips of the index
+  const Skeleton& character() const { return model->character; }
+};
+
+/// "N example clips, F frames (class n, ...)" of some takes' reports.
+inline std::string examples_text(const std::vector<const TakeReport*>& takes) {
+  int clips = 0;
+  long frames = 0;
+  std::map<std::string, long> per;
+  for (const TakeReport* t : takes) {
+    clips += t->clips;
+    frames += t->frames;
+    for (const auto& [c, n] : t->frames_per_motion) per[c] += n;
   }
-  if (a.clips == 0) throw Error(tsv + ": no example of a database motion (rows of the nine motions, UTKinect standing)");
-  return a;
+  std::string s = std::to_string(clips) + " example clips, " + std::to_string(frames) + " frames (";
+  bool first = true;
+  for (const auto& [c, n] : per) {
+    s += (first ? "" : ", ") + c + " " + std::to_string(n);
+    first = false;
+  }
+  return s + ")";
 }
 
-/// A performance as PreparedFrames (for the performer_examples.hpp helpers).
-inline PreparedFrames prepared(const Performance& p) {
-  PreparedFrames out;
-  out.frames = p.frames;
-  out.reset = p.reset;
-  for (const auto& f : p.frames) out.source_time.push_back(f.time);
-  return out;
-}
-
-/// Performer-space examples from a teach recording (`puppetry-puppet --teach CLASS`, or
-/// performer::write_teach_recording): the recording's source names the motion
-/// ("puppetry-teach:<class>"), which must be one of the database; every frame becomes an
-/// example of it in the recogniser's runtime space, the take calibrated on its own mean pose
-/// (the mean over its fully tracked frames: for an in-place motion close to the person
-/// standing), subject "teach". Offline.
-inline ExamplesAdded add_teach_examples(Database& d, const std::string& path) {
-  if (!fs::exists(path)) throw Error(path + ": teach recording not found");
-  const recording::Recording r = recording::read_recording(path);
-  const std::string motion = performer::teach_motion(r.header);
-  if (motion.empty())
-    throw Error(path + ": not a teach recording (its source is \"" + r.header.source + "\", not \"" +
-                performer::kTeachSourcePrefix + "<class>\"; write one with puppetry-puppet --teach CLASS)");
-  const int m = d.db.motion_index(motion);
-  if (m < 0) throw Error(path + ": teach recording of '" + motion + "', which is not a motion of the database");
-  Performance p;
-  FrameSequence seq = r.sequence();
-  drain(seq, p);
-  std::vector<TrackerFrame> stance;
-  for (const auto& f : p.frames)
-    if (f.all_tracked()) stance.push_back(f);
-  if (stance.size() < 15) throw Error(path + ": fewer than 15 fully tracked frames");
-  const PreparedFrames space = to_recogniser_space(d, stance.data(), static_cast<int>(stance.size()), prepared(p));
-  ExamplesAdded a;
-  a.persons = 1;
-  for (int k : add_performer_frames(d.db, "teach:" + fs::path(path).filename().string(), "teach", m, space)) {
-    ++a.clips;
-    a.frames += static_cast<long>(d.db.clips[static_cast<std::size_t>(k)].frames.size());
-    a.frames_per_class[motion] += static_cast<long>(d.db.clips[static_cast<std::size_t>(k)].frames.size());
+/// Reads the clip index and the examples (adapters: asf, performer) and builds the model in one
+/// library call (build_puppet); prints what the examples added unless `quiet`. Offline.
+inline Database load_model(const ModelFiles& files, bool quiet) {
+  PuppetSources src;
+  src.name = files.index_path;
+  src.clips = asf::read_labelled_clips(files.index_path, !quiet);
+  PuppetConfig config;
+  config.method = files.method;
+  if (files.method == PuppetMethod::Paper && !files.labels.empty()) config.labels = read_labels_json(files.labels);
+  struct Group {
+    std::string what;
+    std::size_t first = 0, count = 0;
+    int persons = 0, skipped = 0;
+    bool index = false;
+  };
+  std::vector<Group> groups;
+  for (const auto& m : files.mimicry) {
+    Group g{m, src.takes.size()};
+    if (is_mimicry_index(m)) {
+      performer::MimicryTakes t = performer::mimicry_index_takes(m, config.motions, config.rate);
+      g.persons = t.persons;
+      g.skipped = t.skipped_rows;
+      g.index = true;
+      for (auto& x : t.takes) src.takes.push_back(std::move(x));
+    } else {
+      const std::string truth = fs::path(m).replace_extension(".tsv").string();
+      if (!fs::exists(truth)) throw Error(truth + ": labels of the mimicry examples not found");
+      std::vector<performer::TimedLabel> labels;
+      for (const auto& seg : viewer::read_truth(truth))
+        if (seg.mode == "MC") labels.push_back({seg.t0, seg.t1, seg.motion});
+      src.takes.push_back(performer::mimicry_recording_take(m, labels, config.motions));
+    }
+    g.count = src.takes.size() - g.first;
+    groups.push_back(g);
   }
-  if (a.clips == 0) throw Error(path + ": no stretch of at least 2 frames");
-  return a;
+  for (const auto& e : files.examples) {
+    groups.push_back({"--examples " + e, src.takes.size(), 1});
+    src.takes.push_back(performer::teach_take(e, config.motions));
+  }
+  Database d;
+  d.index_path = files.index_path;
+  d.clips = src.clips.size();
+  d.model = build_puppet(src, config);
+  for (const Group& g : groups) {
+    std::vector<const TakeReport*> r;
+    for (std::size_t k = g.first; k < g.first + g.count; ++k) r.push_back(&d.model->report.takes[k]);
+    int clips = 0;
+    for (const TakeReport* t : r) clips += t->clips;
+    if (g.index && clips == 0) throw Error(g.what + ": no example of a database motion (rows of the nine motions, UTKinect standing)");
+    if (quiet) continue;
+    if (g.index) {
+      std::printf("puppetry-puppet: --mimicry %s: %d persons, %s; %d other:... rows left out (outside the database)\n", g.what.c_str(),
+                  g.persons, examples_text(r).c_str(), g.skipped);
+      for (const TakeReport* t : r)
+        if (!t->note.empty()) std::printf("  %s: left out (%s)\n", t->name.c_str(), t->note.c_str());
+    } else if (g.what.rfind("--examples ", 0) == 0) {
+      std::printf("puppetry-puppet: %s: %s\n", g.what.c_str(), examples_text(r).c_str());
+    } else {
+      std::printf("puppetry-puppet: %d performer-space example clips from %s\n", clips, g.what.c_str());
+    }
+  }
+  return d;
 }
 
 /// The frames of a teach take: `seconds` of `frames` (a performance named `name`) from `from`
@@ -437,7 +237,8 @@ inline StandingResult standing_calibration(const Database& d, const std::vector<
                 std::to_string(r.still) + " of " + std::to_string(r.scored) +
                 " frames still, every joint within 10 cm over 0.5 s; need " + std::to_string(static_cast<int>(100 * min_still)) +
                 " %)" + hint);
-  const BodyProportions idle = database_idle_proportions(d.db);
+  if (!d.model->idle_proportions.valid()) throw Error("--calibrate: the database has no idle frames to compare the standing pose with");
+  const BodyProportions& idle = d.model->idle_proportions;
   CalibrationOptions o;
   o.proportions = true;
   r.measured = calibrate(frames.data(), r.frames, &idle, o);
@@ -467,112 +268,6 @@ inline void print_standing(const StandingResult& r, double seconds, bool pose_ma
               r.measured.tilt_degrees(), r.floor_y, r.floor_y + 0.08);
   std::printf("  performer %.2f m head above feet, %.2f x the database's idle pose (%.2f m); standing-pose map %s\n",
               r.performer_height, r.measured.size_ratio(), r.measured.database.height, pose_map ? "applied" : "measured, not applied (--calibrate-pose applies it)");
-}
-
-/// Computes the recogniser's windows (after the clips and any examples are in). Offline.
-inline void build_windows(Database& d, const RecogniserConfig& cfg) {
-  d.db.build_windows(FeatureWindow::frames_for(cfg.window_ms, d.db.rate));
-}
-
-/// The default recogniser trained on every labelled window of the database; with MIMICRY-index
-/// examples in it (d.performer_clip), the per-part and DM thresholds recomputed on their windows
-/// across persons (calibrate_performer_thresholds, as puppetry-kinect-eval). Offline.
-inline std::shared_ptr<const RecogniserModel> train_default(const Database& d, const RecogniserConfig& cfg) {
-  std::vector<int> train;
-  for (int w = 0; w < static_cast<int>(d.db.windows.size()); ++w)
-    if (d.db.windows[static_cast<std::size_t>(w)].label >= 0) train.push_back(w);
-  auto m = std::make_shared<RecogniserModel>(train_recogniser(d.db, train, cfg));
-  if (std::find(d.performer_clip.begin(), d.performer_clip.end(), 1) != d.performer_clip.end())
-    calibrate_performer_thresholds(*m, d.db, d.performer_clip);
-  return m;
-}
-
-/// Maps the recogniser's (database clip, time) onto the library piece holding it.
-inline void map_clip(const std::vector<Piece>& pieces, Intention& in) {
-  if (in.clip < 0) return;
-  for (const Piece& p : pieces)
-    if (p.db_clip == in.clip && p.motion == in.motion && in.clip_time >= p.t0 && in.clip_time <= p.t1) {
-      in.clip = p.library_clip;
-      in.clip_time -= p.t0;
-      return;
-    }
-  in.clip = -1;
-  in.clip_time = 0;
-}
-
-/// The default recogniser as the Controller's recogniser, with clips mapped onto the library.
-struct DefaultRecogniser {
-  Recogniser<> rec;
-  const std::vector<Piece>* pieces = nullptr;
-  Intention out;
-  const Intention& push(const TrackerFrame& f) {
-    out = rec.push(f);
-    if (pieces) map_clip(*pieces, out);
-    return out;
-  }
-  void reset() { rec.reset(); }
-};
-
-/// The paper's method (PaperRecogniser, MaskSearch, 256 ms) as the Controller's recogniser;
-/// motions of the labels are mapped onto the library's by name.
-struct PaperPush {
-  std::shared_ptr<PaperRecogniser<float>> rec;
-  FeatureWindow window{8};
-  std::vector<int> to_library;  ///< labels motion -> library motion (-1: none)
-  Intention out;
-  const Intention& push(const TrackerFrame& f) {
-    window.push(f);
-    if (!window.full()) {
-      out = Intention{};
-      return out;
-    }
-    rec->recognise(window, out);
-    if (out.mode != Mode::DM) {
-      const int m = out.motion >= 0 && out.motion < static_cast<int>(to_library.size()) ? to_library[out.motion] : -1;
-      if (m < 0) out = Intention{};
-      else out.motion = m;
-    }
-    out.clip = -1;
-    return out;
-  }
-  void reset() { window.clear(); }
-};
-
-/// Trains the paper's method on the database's 256 ms windows (every 2nd end frame, windows with
-/// one label). `labels` names the motions and their active / constrained joints. Offline.
-inline PaperPush train_paper(const Database& d, const MotionLabels& labels, bool gate) {
-  const MotionDatabase<HeadingFeatures>& db = d.db;
-  const int W = FeatureWindow::frames_for(256.0, db.rate);
-  std::vector<std::vector<FeatureWindow>> windows(static_cast<std::size_t>(labels.size()));
-  std::vector<int> lab_of_db(db.motions.size(), -1);
-  PaperPush p;
-  p.window = FeatureWindow(W);
-  p.to_library.assign(static_cast<std::size_t>(labels.size()), -1);
-  for (int i = 0; i < labels.size(); ++i) {
-    const std::string& n = labels.motions[static_cast<std::size_t>(i)].name;
-    const int m = db.motion_index(n);
-    p.to_library[static_cast<std::size_t>(i)] = d.library.motion_index(n);
-    if (m >= 0) lab_of_db[static_cast<std::size_t>(m)] = i;
-  }
-  for (const auto& c : db.clips)
-    for (int e = W - 1; e < static_cast<int>(c.frames.size()); e += 2) {
-      const int l = c.source_label[static_cast<std::size_t>(db.source_frame(c, e - W + 1))];
-      if (l < 0 || l != c.source_label[static_cast<std::size_t>(db.source_frame(c, e))]) continue;
-      const int li = lab_of_db[static_cast<std::size_t>(l)];
-      if (li < 0) continue;
-      FeatureWindow w(W);
-      for (int k = e - W + 1; k <= e; ++k) w.push(c.frames[static_cast<std::size_t>(k)]);
-      windows[static_cast<std::size_t>(li)].push_back(w);
-    }
-  for (int i = 0; i < labels.size(); ++i)
-    if (windows[static_cast<std::size_t>(i)].empty())
-      throw Error(labels.source + ": motion '" + labels.motions[static_cast<std::size_t>(i)].name +
-                  "' has no training window in " + d.index_path);
-  PaperRecogniserOptions o;
-  o.gate = gate;
-  p.rec = std::make_shared<PaperRecogniser<float>>(
-      PaperRecogniser<float>::from_windows(labels, PaperFeatures<float>(), windows, o));
-  return p;
 }
 
 /// A recording (recording format v1). The ground truth is `<stem>.tsv` or `performer.tsv` beside it.
@@ -664,18 +359,9 @@ inline std::string decision_text(const viewer::FrameLabel& l) {
 template <class R>
 class Puppet {
  public:
-  Puppet(const Database& d, R recogniser, bool quiet, ControllerOptions opt = options())
-      : ctl_(d.character, d.library, std::move(recogniser), opt), names_(motion_names()), quiet_(quiet) {}
-
-  /// The Controller's defaults, except that every joint the tracker reports with a non-zero
-  /// confidence counts as tracked: Kinect SDKs' inferred joints have good positions (MSR
-  /// Action3D's c = 0 -> 0.2, docs/readme/50-inputs.md), and some MSR files give the whole
-  /// upper body confidences of 0.01-0.1 throughout (a16_s03_e01).
-  static ControllerOptions options() {
-    ControllerOptions o;
-    o.retarget = puppet_retarget_options();
-    return o;
-  }
+  Puppet(const Database& d, R recogniser, bool quiet)
+      : ctl_(d.model->character, d.model->library, std::move(recogniser), d.model->controller_options()),
+        names_(d.model->motions), quiet_(quiet) {}
 
   Controller<R>& controller() { return ctl_; }
   const Run& run() const { return run_; }
@@ -778,8 +464,8 @@ inline void write_page(const std::string& path, const Database& d, const Run& r,
   v.times = r.times;
   v.labels = r.labels;
   v.performer = viewer::tracker_figure(r.performer, "performer");
-  v.character = viewer::character_figure_layout(d.character, "character (" + d.character_name + ")");
-  for (const Pose& p : r.poses) viewer::add_character_frame(v.character, d.character, p);
+  v.character = viewer::character_figure_layout(d.character(), "character (" + d.model->character_name + ")");
+  for (const Pose& p : r.poses) viewer::add_character_frame(v.character, d.character(), p);
   if (!truth_path.empty()) v.extra_rows.push_back(viewer::truth_row(viewer::read_truth(truth_path)));
   viewer::write_viewer_html(path, v);
 }

@@ -53,7 +53,7 @@ TEST_CASE("Controller::update allocates nothing after construction (all modes, E
                              {3.0, S::mc(synth::kWalk)},
                              {5.0, S::hc(synth::kWalk, arms)},
                              {6.0, S::mc(synth::kJump)},
-                             {8.0, S::mc(synth::kWalkLeft, 0, 0.5)},
+                             {8.0, S::mc(synth::kWalkLeft, synth::kWalkLeft, 0.5)},  // library clip 2 = walk_left's
                              {9.0, S::hc(synth::kIdle, leg)},
                              {10.0, S::dm()},
                              {1e300, S::mc(synth::kWalkRight)}});

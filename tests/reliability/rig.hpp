@@ -13,6 +13,7 @@
 #include <puppetry/input/performer_simulator.hpp>
 #include <puppetry/recognition/heading_features.hpp>
 #include <puppetry/recognition/motion_database.hpp>
+#include <puppetry/recognition/puppet_recogniser.hpp>
 #include <puppetry/recognition/recogniser.hpp>
 
 #include "../controller/scenario.hpp"
@@ -52,9 +53,10 @@ struct Rig {
   std::shared_ptr<const RecogniserModel> model;
   std::vector<Clip> performer;       ///< clips the performer simulator plays (idle, walk, run, jump)
 
-  using Ctl = Controller<Recogniser<>>;
+  // The library is not cut from the database's clips: an empty clip map (the player chooses).
+  using Ctl = Controller<PuppetRecogniser>;
   std::unique_ptr<Ctl> controller(ControllerOptions opt = {}) const {
-    return std::make_unique<Ctl>(character, library, Recogniser<>(model), opt);
+    return std::make_unique<Ctl>(character, library, PuppetRecogniser(model, std::make_shared<const LibraryClipMap>()), opt);
   }
 };
 

@@ -214,14 +214,17 @@ TEST_CASE("reliability: the whole skeleton jumps by metres", "[reliability][faul
   check(span(Fault::kJump), 2.0);
 }
 
-TEST_CASE("reliability: a recogniser clip index outside the library plays the motion's first clip", "[reliability]") {
+TEST_CASE("reliability: a clip index outside the library, or of another motion, is rejected", "[reliability]") {
   // The default Recogniser names clips of its training database, which need not be the motion
-  // library's list (the rig trains on 6 clips, the library holds 4): ClipPlayer::start used to
-  // index motion_of_clip_ with it unchecked (heap read past the end).
+  // library's list: ClipPlayer::start used to index motion_of_clip_ with it unchecked (heap read
+  // past the end), then silently played the motion's first clip. Intention::clip is a library
+  // index (LibraryClipMap maps database clips): anything else is an error.
   const Skeleton s = synth::cmu_like();
   const MotionLibrary lib = synth::library(s);
   ClipPlayer p(s, lib, {});
-  p.request(synth::kWalk, static_cast<int>(lib.clips.size()) + 5, 0.5);
+  CHECK_THROWS_AS(p.request(synth::kWalk, static_cast<int>(lib.clips.size()) + 5, 0.5), Error);
+  CHECK_THROWS_AS(p.request(synth::kWalk, lib.motions[synth::kIdle].clips[0], 0.5), Error);
+  p.request(synth::kWalk, lib.motions[synth::kWalk].clips[0], 0.5);
   p.update(1.0 / 30.0);
   CHECK(p.clip() == lib.motions[synth::kWalk].clips[0]);
   CHECK(p.pose().valid());

@@ -18,6 +18,7 @@
 #include "../common/text.hpp"
 #include "asf.hpp"
 
+#include <puppetry/build/puppet_sources.hpp>
 #include <puppetry/core/clip.hpp>
 #include <puppetry/recognition/motion_database.hpp>
 
@@ -210,6 +211,31 @@ std::vector<IndexRow> add_indexed_clips(MotionDatabase<Features>& db, const std:
 template <class Features>
 std::vector<IndexRow> add_indexed_clips(MotionDatabase<Features>& db, const std::string& index_path, bool progress = false) {
   return add_indexed_clips(db, index_path, progress, [](const IndexRow&, Clip&) {});
+}
+
+/// Reads `index_path` and loads every clip with its labels, in index order, as build_puppet's
+/// sources (PuppetSources::clips; skeleton_name = the ASF file name). `progress` prints the file
+/// being loaded on stderr. Errors name the index and line, or the clip and frame.
+inline std::vector<LabelledClip> read_labelled_clips(const std::string& index_path, bool progress = false) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(index_path)) throw Error(index_path + ": clip index not found");
+  const std::vector<IndexRow> rows = read_clip_index(index_path);
+  if (rows.empty()) throw Error(index_path + ": no clips");
+  ClipLoader loader;
+  std::vector<LabelledClip> out;
+  out.reserve(rows.size());
+  for (const auto& r : rows) {
+    if (progress) std::fprintf(stderr, "\rloading %-40s", r.file.c_str());
+    LabelledClip c;
+    c.clip = loader.load(r);
+    c.subject = r.subject;
+    c.row_class = r.cls;
+    c.segments = label_segments(r);
+    c.skeleton_name = fs::path(r.asf_path).filename().string();
+    out.push_back(std::move(c));
+  }
+  if (progress) std::fprintf(stderr, "\r%-60s\r", "");
+  return out;
 }
 
 }  // namespace puppetry::asf

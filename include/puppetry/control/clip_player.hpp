@@ -226,8 +226,14 @@ class ClipPlayer {
   /// Asks for `motion` (from clip `clip` at `clip_time` when given: motion matching). The same
   /// motion keeps playing (phase continuity); a playing one-shot finishes first. Otherwise the
   /// new clip crossfades in, at `clip_time` or, between looping motions, at the same gait phase.
+  /// `clip` is a library clip index (MotionLibrary::clips, Intention::clip); a clip >= 0 that is
+  /// not a clip of `motion` is rejected with puppetry::Error (a recogniser's database index has
+  /// to go through LibraryClipMap first), never replaced silently.
   void request(int motion, int clip = -1, double clip_time = -1.0) {
     if (motion < 0 || motion >= static_cast<int>(motions_.size())) return;
+    if (clip >= 0 && (clip >= static_cast<int>(motion_of_clip_.size()) || motion_of_clip_[clip] != motion))
+      throw Error("ClipPlayer::request: clip " + std::to_string(clip) + " is not a library clip of motion '" +
+                  motions_[motion].name + "' (Intention::clip is a MotionLibrary::clips index of Intention::motion)");
     requested_ = motion;
     if (latch_ >= 0 && latch_ != motion) latch_ = -1;  // left the one-shot: it may fire again
     if (motion == latch_) return;                     // still asking for the one-shot that played
@@ -420,9 +426,7 @@ class ClipPlayer {
   void start(int motion, int clip, double clip_time) {
     const MotionInfo& m = motions_[motion];
     if (m.clips.empty()) return;
-    // The recogniser's clip index may come from another clip list (its database's): only a clip
-    // of this library that belongs to `motion` is taken, anything else plays the motion's first.
-    if (clip < 0 || clip >= static_cast<int>(motion_of_clip_.size()) || motion_of_clip_[clip] != motion) clip = m.clips[0];
+    if (clip < 0) clip = m.clips[0];  // request() rejected a clip of another motion
     if (m.one_shot) {
       latch_ = motion;
       if (count_ > 0 && !motions_[layers_[count_ - 1].motion].one_shot) before_one_shot_ = layers_[count_ - 1].motion;
