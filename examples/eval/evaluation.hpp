@@ -6,6 +6,7 @@
 #include <adapters/asf/clip_index.hpp>
 #include <adapters/performer/mimicry_examples.hpp>
 
+#include <puppetry/build/puppet_motions.hpp>
 #include <puppetry/recognition/heading_features.hpp>
 #include <puppetry/recognition/motion_database.hpp>
 #include <puppetry/recognition/paper/exhaustive_search.hpp>
@@ -32,11 +33,6 @@
 #include <vector>
 
 namespace puppetry::eval {
-
-/// The paper's nine motions (Sect. 6.1), in Fig. 9's order.
-inline std::vector<std::string> paper_motions() {
-  return {"idle", "walk_forward", "walk_right", "walk_left", "run_forward", "run_right", "run_left", "jump_low", "jump_high"};
-}
 
 enum class Protocol { SegmentLoo, EveryWindow, ClipLoo, SubjectLoo, TrainTest };
 
@@ -83,7 +79,7 @@ struct LoadedData {
   MotionDatabase<HeadingFeatures> db;
   std::vector<std::uint8_t> clip_train, clip_test;
   std::vector<std::uint8_t> performer_clip;  ///< per clip: a performer-space example (--mimicry); may be shorter than clips
-  LoadedData() : db(paper_motions(), HeadingFeatures(RecogniserConfig{}.parts)) {}
+  LoadedData() : db(puppet_motions(), HeadingFeatures(RecogniserConfig{}.parts)) {}
   bool has_performer_clips() const {
     for (auto p : performer_clip)
       if (p) return true;

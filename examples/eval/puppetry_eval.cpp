@@ -262,7 +262,7 @@ int main(int argc, char** argv) {
     opt.config.validate();
     if (train.empty()) train.push_back(PUPPETRY_EVAL_DEFAULT_DATA "/cmu/INDEX.tsv");
     eval::LoadedData data;
-    data.db = MotionDatabase<HeadingFeatures>(eval::paper_motions(), HeadingFeatures(opt.config.parts));
+    data.db = MotionDatabase<HeadingFeatures>(puppet_motions(), HeadingFeatures(opt.config.parts));
     // --train clips are scored too (leave-one-out) unless a test set is given.
     for (const auto& t : train) eval::add_index(data, t, true, test.empty() && test_mimicry.empty(), opt.progress);
     for (const auto& t : test) eval::add_index(data, t, false, true, opt.progress);

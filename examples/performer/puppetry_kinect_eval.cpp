@@ -67,7 +67,7 @@ void print(const performer::KinectScores& s) {
 }
 void print_diag(const performer::KinectScores& s) {
   const char* cats[5] = {"jogging", "walks", "standing", "waves", "other"};
-  const auto m = performer::nine_motions();
+  const auto m = puppet_motions();
   std::printf("\nraw recognised motion per category (%% of windows; DM last), then HC parts (%% of windows)\n%-9s", "");
   for (const auto& x : m) std::printf(" %6.6s", x.c_str() + (x.size() > 6 ? x.size() - 6 : 0));
   std::printf("     DM |  head torso  larm  rarm  lleg  rleg\n");

@@ -55,11 +55,10 @@ struct Performance {
   std::string truth_path;  ///< performer.tsv-style ground truth ("" when none)
 };
 
-
 /// Maps any skeleton source onto the 15 tracker joints, follows one body and resamples to 30 Hz.
 template <class Source>
 inline void drain(Source& src, Performance& p) {
-  performer::drain_tracker_frames(src, p.frames, p.reset);
+  read_tracker_frames(src, p.frames, p.reset);
   p.rate = 30.0;
 }
 
@@ -69,7 +68,6 @@ inline bool is_mimicry_index(const std::string& path) {
   std::string line;
   return f && std::getline(f, line) && line.rfind("file\tformat", 0) == 0;
 }
-
 
 // ------------------------------------------------------------------------------------------------
 // Offline: the model (build_puppet over the clip index and the performer examples)
@@ -138,10 +136,7 @@ inline Database load_model(const ModelFiles& files, bool quiet) {
     } else {
       const std::string truth = fs::path(m).replace_extension(".tsv").string();
       if (!fs::exists(truth)) throw Error(truth + ": labels of the mimicry examples not found");
-      std::vector<performer::TimedLabel> labels;
-      for (const auto& seg : viewer::read_truth(truth))
-        if (seg.mode == "MC") labels.push_back({seg.t0, seg.t1, seg.motion});
-      src.takes.push_back(performer::mimicry_recording_take(m, labels, config.motions));
+      src.takes.push_back(performer::mimicry_recording_take(m, viewer::read_truth(truth), config.motions));
     }
     g.count = src.takes.size() - g.first;
     groups.push_back(g);

@@ -6,6 +6,8 @@
 
 #include "viewer_html.hpp"
 
+#include <adapters/recording/performer_labels.hpp>
+
 #include <puppetry/core/body_parts.hpp>
 #include <puppetry/core/intention.hpp>
 #include <puppetry/core/pose.hpp>
@@ -20,45 +22,11 @@
 namespace puppetry {
 namespace viewer {
 
-/// One row of performer.tsv.
-struct TruthSegment {
-  double t0 = 0, t1 = 0;
-  std::string mode, motion, user_parts, note;
-};
+/// One row of performer.tsv (adapters/recording/performer_labels.hpp).
+using TruthSegment = TimedLabel;
 
-/// Reads performer.tsv (columns t0, t1, mode, motion, user_parts[, note]); throws puppetry::Error
-/// naming the file and line.
-inline std::vector<TruthSegment> read_truth(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw Error(path + ": cannot open");
-  std::vector<TruthSegment> v;
-  std::string line;
-  int n = 0;
-  while (std::getline(f, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (n == 1 || line.empty()) continue;
-    std::vector<std::string> c;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, '\t')) c.push_back(cell);
-    if (c.size() < 5) throw Error(path + ":" + std::to_string(n) + ": expected t0, t1, mode, motion, user_parts");
-    TruthSegment s;
-    try {
-      s.t0 = std::stod(c[0]);
-      s.t1 = std::stod(c[1]);
-    } catch (const std::exception&) {
-      throw Error(path + ":" + std::to_string(n) + ": t0 / t1 are not numbers");
-    }
-    s.mode = c[2];
-    s.motion = c[3];
-    s.user_parts = c[4];
-    if (c.size() > 5) s.note = c[5];
-    if (s.mode != "DM" && s.mode != "MC" && s.mode != "HC") throw Error(path + ":" + std::to_string(n) + ": mode '" + s.mode + "'");
-    v.push_back(s);
-  }
-  return v;
-}
+/// Reads performer.tsv; throws puppetry::Error naming the file and line.
+inline std::vector<TruthSegment> read_truth(const std::string& path) { return recording::read_performer_labels(path); }
 
 /// The ground truth as a timeline row (e.g. under the controller's decisions).
 inline TimelineRow truth_row(const std::vector<TruthSegment>& truth, const std::string& name = "ground truth") {

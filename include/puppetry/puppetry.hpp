@@ -25,8 +25,10 @@
 #include <puppetry/recognition/heading_features.hpp>
 #include <puppetry/recognition/intention_filter.hpp>
 #include <puppetry/recognition/knn_search.hpp>
+#include <puppetry/recognition/library_clip_map.hpp>
 #include <puppetry/recognition/motion_database.hpp>
 #include <puppetry/recognition/performer_examples.hpp>
+#include <puppetry/recognition/puppet_recogniser.hpp>
 #include <puppetry/recognition/recogniser.hpp>
 
 // recognition/paper: the paper's method (Eq. 1-5, Algorithm 1)
@@ -37,6 +39,7 @@
 #include <puppetry/recognition/paper/joint_labels.hpp>
 #include <puppetry/recognition/paper/mask_search.hpp>
 #include <puppetry/recognition/paper/paper_model.hpp>
+#include <puppetry/recognition/paper/paper_puppet_recogniser.hpp>
 #include <puppetry/recognition/paper/paper_recogniser.hpp>
 #include <puppetry/recognition/paper/thresholds.hpp>
 
@@ -49,3 +52,10 @@
 #include <puppetry/control/object_behaviour.hpp>
 #include <puppetry/control/retarget.hpp>
 #include <puppetry/control/two_bone_ik.hpp>
+
+// build: the offline builder (clips + performer takes + config -> the model a character runs on)
+#include <puppetry/build/build_puppet.hpp>
+#include <puppetry/build/performer_take.hpp>
+#include <puppetry/build/puppet_config.hpp>
+#include <puppetry/build/puppet_model.hpp>
+#include <puppetry/build/puppet_sources.hpp>

@@ -184,7 +184,7 @@ TEST_CASE("performer_recogniser_config: the travel block on, the CMU default off
 }
 
 TEST_CASE("teach: frames of one motion become examples of it", "[performer]") {
-  MotionDatabase<HeadingFeatures> db(performer::nine_motions(), HeadingFeatures(1));
+  MotionDatabase<HeadingFeatures> db(puppet_motions(), HeadingFeatures(1));
   std::vector<TrackerFrame> frames;
   for (int k = 0; k < 90; ++k) frames.push_back(standing_frame(k / 15.0 * 0.5));  // 30 Hz in time
   PerformerInput input;

@@ -28,7 +28,7 @@ TEST_CASE("teach recording: write, read back, add as examples of its motion", "[
   const auto rec = recording::read_recording(path);
   CHECK(performer::teach_motion(rec.header) == "run_forward");
   CHECK(rec.frames.size() == frames.size());
-  MotionDatabase<HeadingFeatures> db(performer::nine_motions(), HeadingFeatures(1));
+  MotionDatabase<HeadingFeatures> db(puppet_motions(), HeadingFeatures(1));
   PerformerInput input;
   const auto added = performer::add_teach_recording(db, path, input);
   REQUIRE(added.size() == 1);

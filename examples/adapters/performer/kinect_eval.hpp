@@ -9,6 +9,7 @@
 #include <adapters/asf/clip_index.hpp>
 #include <adapters/performer/mimicry_examples.hpp>
 
+#include <puppetry/build/puppet_motions.hpp>
 #include <puppetry/input/performer_space.hpp>
 #include <puppetry/recognition/heading_features.hpp>
 #include <puppetry/recognition/motion_database.hpp>
@@ -25,11 +26,6 @@
 
 namespace puppetry {
 namespace performer {
-
-/// The nine motions (paper Sect. 6.1).
-inline std::vector<std::string> nine_motions() {
-  return {"idle", "walk_forward", "walk_right", "walk_left", "run_forward", "run_right", "run_left", "jump_low", "jump_high"};
-}
 
 /// Levers of the evaluation (each normalisation step can be switched off for the ablation).
 struct KinectEvalOptions {
@@ -101,7 +97,7 @@ struct KinectResult {
 
 /// A loaded CMU database (clips only; windows are built per fold).
 inline MotionDatabase<HeadingFeatures> load_cmu(const std::string& index_path, const RecogniserConfig& cfg, bool progress = false) {
-  MotionDatabase<HeadingFeatures> db(nine_motions(), HeadingFeatures(cfg.parts));
+  MotionDatabase<HeadingFeatures> db(puppet_motions(), HeadingFeatures(cfg.parts));
   asf::add_indexed_clips(db, index_path, progress);
   return db;
 }

@@ -1,5 +1,5 @@
 // puppetry adapters — performer files as build_puppet's PerformerTakes (offline; DESIGN.md "Real
-// trackers", paper Sect. 6.2.2 personalization): a mimicry recording with its labelled segments,
+// trackers", paper Sect. 6.2.2 personalization): a mimicry recording with its labels,
 // the rows of a MIMICRY.tsv-format index (one take per recording, every person calibrated on
 // their standing frames), and a teach recording (puppetry-puppet --teach). The file formats are
 // read here; what the examples become is the library's (build/build_puppet.hpp).
@@ -10,6 +10,7 @@
 #include <adapters/performer/teach_recording.hpp>
 #include <adapters/recording/recording.hpp>
 
+#include <puppetry/build/performer_take.hpp>
 #include <puppetry/build/puppet_sources.hpp>
 #include <puppetry/input/skeleton_source.hpp>
 #include <puppetry/input/tracker_normaliser.hpp>
@@ -22,60 +23,16 @@
 namespace puppetry {
 namespace performer {
 
-/// Frames of any skeleton source as the runtime sees them: mapped onto the 15 tracker joints,
-/// one body followed, resampled to 30 Hz (reset = a new stretch after a tracking gap);
-/// non-finite joints zeroed and untracked.
-template <class Source>
-void drain_tracker_frames(Source& src, std::vector<TrackerFrame>& frames, std::vector<std::uint8_t>& reset) {
-  MappedSource<Source> mapped(src);
-  FollowedBody<MappedSource<Source>> one(mapped);
-  NormalisedSource<FollowedBody<MappedSource<Source>>> in(one);
-  TrackerFrame f;
-  while (in.next(f)) {
-    for (int j = 0; j < f.joint_count; ++j)
-      if (!f.position[j].allFinite()) {
-        f.position[j].setZero();
-        f.confidence[j] = 0.0f;
-      }
-    frames.push_back(f);
-    reset.push_back(in.window_reset() ? 1 : 0);
-  }
-}
-
-/// A labelled stretch of a recording (seconds).
-struct TimedLabel {
-  double t0 = 0, t1 = 0;
-  std::string motion;
-};
-
-/// A recording of a performer mimicking database motions in place, its stretches labelled
-/// (`labels`: the MC segments of its performer.tsv-style truth): calibrated on the first 15 fully
-/// tracked frames (a neutral stance), every labelled stretch of a motion in `motions`, `margin`
-/// seconds trimmed at both ends, is an example (at least 20 frames), subject "performer-examples".
+/// A recording of a performer mimicking database motions in place with its performer.tsv-style
+/// labels (labelled_take: calibrated on the first 15 fully tracked frames, every MC stretch of a
+/// motion in `motions`, `margin` s trimmed at both ends, an example), subject "performer-examples".
 inline PerformerTake mimicry_recording_take(const std::string& path, const std::vector<TimedLabel>& labels,
                                             const std::vector<std::string>& motions, double margin = 0.4) {
   namespace fs = std::filesystem;
   if (!fs::exists(path)) throw Error(path + ": mimicry examples not found");
   const recording::Recording r = recording::read_recording(path);
-  PerformerTake t;
-  t.name = fs::path(path).filename().string();
-  t.person = "performer-examples";
   FrameSequence seq = r.sequence();
-  drain_tracker_frames(seq, t.frames, t.reset);
-  for (const auto& f : t.frames)
-    if (f.all_tracked() && t.stance.size() < 15) t.stance.push_back(f);
-  if (t.stance.size() < 15) throw Error(path + ": fewer than 15 fully tracked frames to calibrate on");
-  t.segment.assign(t.frames.size(), -1);
-  t.min_frames = 20;
-  for (const auto& l : labels) {
-    if (std::find(motions.begin(), motions.end(), l.motion) == motions.end()) continue;
-    const int s = static_cast<int>(t.segments.size());
-    t.segments.push_back({l.motion, fs::path(path).stem().string() + "@" + std::to_string(l.t0)});
-    for (std::size_t k = 0; k < t.frames.size(); ++k)
-      if (t.frames[k].time >= l.t0 + margin && t.frames[k].time <= l.t1 - margin) t.segment[k] = s;
-  }
-  if (t.segments.empty()) throw Error(path + ": no labelled stretch of a motion of the model to learn from");
-  return t;
+  return labelled_take(seq, fs::path(path).filename().string(), labels, motions, margin);
 }
 
 /// What mimicry_index_takes read.
@@ -153,7 +110,7 @@ inline PerformerTake teach_take(const std::string& path, const std::vector<std::
   t.name = "teach:" + fs::path(path).filename().string();
   t.person = "teach";
   FrameSequence seq = r.sequence();
-  drain_tracker_frames(seq, t.frames, t.reset);
+  read_tracker_frames(seq, t.frames, t.reset);
   for (const auto& f : t.frames)
     if (f.all_tracked()) t.stance.push_back(f);
   if (t.stance.size() < 15) throw Error(path + ": fewer than 15 fully tracked frames");

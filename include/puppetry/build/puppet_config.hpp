@@ -4,6 +4,7 @@
 // method) or paper_window_ms (paper): read in build_puppet only.
 #pragma once
 
+#include <puppetry/build/puppet_motions.hpp>
 #include <puppetry/control/retarget.hpp>
 #include <puppetry/recognition/paper/joint_labels.hpp>
 #include <puppetry/recognition/performer_examples.hpp>
@@ -14,11 +15,6 @@
 #include <vector>
 
 namespace puppetry {
-
-/// The paper's nine motions (Sect. 6.1): the default order of the database, library and labels.
-inline std::vector<std::string> puppet_motions() {
-  return {"idle", "walk_forward", "walk_right", "walk_left", "run_forward", "run_right", "run_left", "jump_low", "jump_high"};
-}
 
 /// The default recogniser's configuration the puppet measured best: the library's defaults on
 /// mocap alone; with performer-space examples in the training set performer_recogniser_config()

@@ -1,0 +1,32 @@
+# tutorial_embed: runs puppetry-embed and puppetry-puppet on the shipped demo (data/demo: clips,
+# mimicry take, performer) and fails unless the snippet's agreement with performer.tsv is within
+# 1 point of the puppet's (issue 13 "Done when", first bullet). Args: EMBED PUPPET DEMO OUT.
+execute_process(COMMAND ${EMBED} ${DEMO} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "puppetry-embed failed (${rc}): ${out}${err}")
+endif()
+if(NOT out MATCHES "agreement with [^:]*: ([0-9.]+) %")
+  message(FATAL_ERROR "puppetry-embed printed no agreement: ${out}")
+endif()
+set(embed ${CMAKE_MATCH_1})
+execute_process(COMMAND ${PUPPET} --recording ${DEMO}/performer.jsonl --database ${DEMO}/INDEX.tsv
+                        --mimicry ${DEMO}/mimicry.jsonl --out ${OUT} --quiet
+                RESULT_VARIABLE rc OUTPUT_VARIABLE pout ERROR_VARIABLE perr)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "puppetry-puppet failed (${rc}): ${pout}${perr}")
+endif()
+file(READ ${OUT}/summary.json summary)
+string(JSON puppet GET "${summary}" agreement)
+string(REGEX REPLACE "^([0-9]+)\\.([0-9]).*" "\\1\\2" embed_pm "${embed}")
+execute_process(COMMAND ${CMAKE_COMMAND} -E echo "${puppet}" OUTPUT_VARIABLE p OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REGEX MATCH "^0\\.([0-9][0-9][0-9][0-9])" _ "${p}")
+set(p4 "${CMAKE_MATCH_1}")
+math(EXPR puppet_pm "(${p4} + 5) / 10")
+math(EXPR diff "${embed_pm} - ${puppet_pm}")
+if(diff LESS 0)
+  math(EXPR diff "0 - ${diff}")
+endif()
+message(STATUS "agreement: puppetry-embed ${embed} %, puppetry-puppet ${puppet} (difference ${diff} per mille)")
+if(diff GREATER 10)
+  message(FATAL_ERROR "puppetry-embed's agreement ${embed} % is not within 1 point of puppetry-puppet's ${puppet}")
+endif()

@@ -1,0 +1,242 @@
+// build_puppet (issue 13 item 1): one call from the shipped demo material (data/demo: clips, a
+// mimicry take) to a model whose library, recogniser and index maps agree; Intention::clip in
+// library space, Intention::combination never colliding; the window from the config; errors.
+#include <alloc_hook.hpp>
+
+#include <adapters/asf/clip_index.hpp>
+#include <adapters/recording/performer_labels.hpp>
+#include <adapters/recording/recording.hpp>
+
+#include <puppetry/build/build_puppet.hpp>
+#include <puppetry/build/performer_take.hpp>
+#include <puppetry/control/controller.hpp>
+#include <puppetry/io/puppet_model_io.hpp>
+#include <puppetry/recognition/paper/combination_table.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <vector>
+
+using namespace puppetry;
+
+namespace {
+
+const std::string kDemo = PUPPETRY_SOURCE_DIR "/data/demo";
+
+PuppetSources demo_sources(bool with_take = true) {
+  PuppetSources s;
+  s.name = kDemo + "/INDEX.tsv";
+  s.clips = asf::read_labelled_clips(kDemo + "/INDEX.tsv");
+  if (with_take) {
+    FrameSequence take = recording::read_recording(kDemo + "/mimicry.jsonl").sequence();
+    s.takes.push_back(labelled_take(take, "mimicry.jsonl", recording::read_performer_labels(kDemo + "/mimicry.tsv"), puppet_motions()));
+  }
+  return s;
+}
+
+struct Performer {
+  std::vector<TrackerFrame> frames;
+  std::vector<std::uint8_t> reset;
+};
+
+Performer demo_performer() {
+  Performer p;
+  FrameSequence seq = recording::read_recording(kDemo + "/performer.jsonl").sequence();
+  read_tracker_frames(seq, p.frames, p.reset);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("build_puppet: library, recogniser and clip map over the same motions; window from the config", "[puppet][build]") {
+  const PuppetSources src = demo_sources();
+  const auto model = build_puppet(src, PuppetConfig{});
+  REQUIRE(model->motions == puppet_motions());
+  REQUIRE(model->library.motions.size() == model->motions.size());
+  for (std::size_t i = 0; i < model->motions.size(); ++i) CHECK(model->library.motions[i].name == model->motions[i]);
+  REQUIRE(model->recogniser_model);
+  CHECK(model->recogniser_model->motions == model->motions);
+  // the puppet's configuration with performer takes: 512 ms at 30 Hz
+  CHECK(model->window_frames() == FeatureWindow::frames_for(puppet_recogniser_config(true).window_ms, 30.0));
+  CHECK(model->recogniser().window_frames() == model->window_frames());
+  REQUIRE(model->report.takes.size() == 1);
+  CHECK(model->report.takes[0].clips > 0);
+  CHECK(model->idle_proportions.valid());
+  // every library clip is one piece of the map, of the piece's motion
+  REQUIRE(model->clip_map->pieces.size() == model->library.clips.size());
+  for (const LibraryPiece& p : model->clip_map->pieces) {
+    const auto& clips = model->library.motions[static_cast<std::size_t>(p.motion)].clips;
+    CHECK(std::find(clips.begin(), clips.end(), p.library_clip) != clips.end());
+    CHECK(p.t1 > p.t0);
+  }
+  // another window in the config is the model's window
+  PuppetConfig c;
+  RecogniserConfig r = puppet_recogniser_config(true);
+  r.window_ms = 256.0;
+  c.recogniser = r;
+  CHECK(build_puppet(src, c)->window_frames() == FeatureWindow::frames_for(256.0, 30.0));
+}
+
+TEST_CASE("PuppetRecogniser: Intention::clip is a library clip of the intention's motion, combination -1, no allocation",
+          "[puppet][build][alloc]") {
+  const auto model = build_puppet(demo_sources(), PuppetConfig{});
+  const Performer perf = demo_performer();
+  REQUIRE(perf.frames.size() > 1000);
+  Controller<PuppetRecogniser> ctl(model->character, model->library, model->recogniser(), model->controller_options());
+  int with_clip = 0, moving = 0;
+  std::set<int> motions;
+  for (std::size_t k = 0; k < perf.frames.size(); ++k) {
+    const CharacterState& s = ctl.update(perf.frames[k], k ? perf.frames[k].time - perf.frames[k - 1].time : 1.0 / 30);
+    const Intention& raw = s.raw;
+    CHECK(raw.combination == -1);
+    if (raw.mode == Mode::DM) {
+      CHECK(raw.clip == -1);
+      continue;
+    }
+    ++moving;
+    motions.insert(raw.motion);
+    REQUIRE(raw.motion >= 0);
+    REQUIRE(raw.motion < static_cast<int>(model->library.motions.size()));
+    if (raw.clip < 0) continue;
+    ++with_clip;
+    const auto& clips = model->library.motions[static_cast<std::size_t>(raw.motion)].clips;
+    CHECK(std::find(clips.begin(), clips.end(), raw.clip) != clips.end());
+    CHECK(raw.clip_time >= 0.0);
+    CHECK(raw.clip_time <= model->library.clips[static_cast<std::size_t>(raw.clip)].duration() + 0.5);
+    CHECK(raw.db_clip >= 0);
+  }
+  CHECK(moving > static_cast<int>(perf.frames.size()) / 2);
+  CHECK(with_clip > moving / 2);  // motion matching names a library clip most of the time
+  CHECK(motions.size() >= 4);
+  // per frame: the recogniser and its clip map allocate nothing
+  PuppetRecogniser rec = model->recogniser();
+  for (std::size_t k = 0; k < 60; ++k) rec.push(perf.frames[k]);
+  const long long before = alloc_hook::allocation_count();
+  for (std::size_t k = 60; k < perf.frames.size(); ++k) rec.push(perf.frames[k]);
+  CHECK(alloc_hook::allocation_count() - before == 0);
+}
+
+TEST_CASE("PaperPuppetRecogniser: combination is a CombinationTable index, motions in library space, no clip", "[puppet][build]") {
+  PuppetConfig c;
+  c.method = PuppetMethod::Paper;
+  const auto model = build_puppet(demo_sources(), c);
+  CHECK(model->window_frames() == FeatureWindow::frames_for(256.0, 30.0));
+  CHECK_THROWS_AS(model->recogniser(), Error);
+  PaperPuppetRecogniser rec = model->paper_recogniser();
+  const int table = CombinationTable(model->labels.active_masks()).size();
+  const Performer perf = demo_performer();
+  std::set<int> combos;
+  for (const auto& f : perf.frames) {
+    const Intention& in = rec.push(f);
+    CHECK(in.combination >= 0);
+    CHECK(in.combination < table);
+    CHECK(in.clip == -1);
+    CHECK((in.mode == Mode::DM) == (in.combination == 0));
+    if (in.mode != Mode::DM) {
+      REQUIRE(in.motion >= 0);
+      CHECK(in.motion < static_cast<int>(model->library.motions.size()));
+    }
+    combos.insert(in.combination);
+  }
+  CHECK(combos.size() >= 3);
+}
+
+TEST_CASE("LibraryClipMap: a database time inside a piece maps to its library clip, anything else to -1", "[puppet][build]") {
+  LibraryClipMap map;
+  map.pieces = {{3, 1.0, 2.0, 1, 0}, {3, 2.5, 4.0, 2, 1}, {5, 0.0, 1.0, 1, 2}};
+  Intention in;
+  in.mode = Mode::MC;
+  in.motion = 2;
+  in.db_clip = 3;
+  in.db_clip_time = 3.0;
+  map.map(in);
+  CHECK(in.clip == 1);
+  CHECK(in.clip_time == Approx(0.5));
+  in.motion = 1;  // the time is in motion 2's piece, not in motion 1's
+  map.map(in);
+  CHECK(in.clip == -1);
+  in.db_clip_time = 1.25;
+  map.map(in);
+  CHECK(in.clip == 0);
+  CHECK(in.clip_time == Approx(0.25));
+  in.db_clip = -1;
+  map.map(in);
+  CHECK(in.clip == -1);
+}
+
+TEST_CASE("build_puppet: clear errors", "[puppet][build][errors]") {
+  PuppetSources none;
+  none.name = "empty.tsv";
+  CHECK_THROWS_WITH(build_puppet(none, PuppetConfig{}), Catch::Contains("empty.tsv: no clips"));
+  PuppetSources src = demo_sources(false);
+  PuppetConfig twice;
+  twice.motions = {"idle", "walk_forward", "idle"};
+  CHECK_THROWS_WITH(build_puppet(src, twice), Catch::Contains("motion 'idle' is listed twice"));
+  PuppetConfig other;
+  other.motions = {"cartwheel"};
+  CHECK_THROWS_WITH(build_puppet(src, other), Catch::Contains("no labelled segment of the model's motions"));
+  PuppetSources bad = demo_sources();
+  bad.takes[0].segments[0].motion = "cartwheel";
+  CHECK_THROWS_WITH(build_puppet(bad, PuppetConfig{}), Catch::Contains("mimicry.jsonl: examples of 'cartwheel'"));
+  PuppetSources labels = demo_sources();
+  labels.takes[0].segment.pop_back();
+  CHECK_THROWS_WITH(build_puppet(labels, PuppetConfig{}), Catch::Contains("frame labels for"));
+}
+
+TEST_CASE("save / load of a built model: the loaded model decides every demo frame as the built one", "[puppet][build][io]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(PUPPETRY_BINARY_DIR) / "tests" / "puppet" / "model_io";
+  fs::create_directories(dir);
+  const std::string file = (dir / "demo.puppet").string();
+  for (PuppetMethod method : {PuppetMethod::Default, PuppetMethod::Paper}) {
+    PuppetConfig c;
+    c.method = method;
+    const auto built = build_puppet(demo_sources(), c);
+    save_puppet_model(*built, file);
+    const auto loaded = load_puppet_model(file);
+    CHECK(loaded->motions == built->motions);
+    CHECK(loaded->library.clips.size() == built->library.clips.size());
+    CHECK(loaded->window_frames() == built->window_frames());
+    const Performer perf = demo_performer();
+    auto run = [&](const PuppetModel& m) {
+      std::vector<Intention> out;
+      if (m.method == PuppetMethod::Paper) {
+        Controller<PaperPuppetRecogniser> ctl(m.character, m.library, m.paper_recogniser(), m.controller_options());
+        for (std::size_t k = 0; k < perf.frames.size(); ++k) out.push_back(ctl.update(perf.frames[k], 1.0 / 30).intention);
+      } else {
+        Controller<PuppetRecogniser> ctl(m.character, m.library, m.recogniser(), m.controller_options());
+        for (std::size_t k = 0; k < perf.frames.size(); ++k) out.push_back(ctl.update(perf.frames[k], 1.0 / 30).intention);
+      }
+      return out;
+    };
+    const auto a = run(*built), b = run(*loaded);
+    REQUIRE(a.size() == b.size());
+    int same = 0, moving = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      same += a[k].mode == b[k].mode && a[k].motion == b[k].motion && a[k].clip == b[k].clip && a[k].clip_time == b[k].clip_time &&
+              a[k].user_parts == b[k].user_parts && a[k].combination == b[k].combination && a[k].distance == b[k].distance;
+      moving += a[k].mode != Mode::DM;
+    }
+    CHECK(same == static_cast<int>(a.size()));
+    CHECK(moving > 100);
+  }
+  // bad files: clear errors naming the file
+  std::ofstream(dir / "not.puppet") << "hello";
+  CHECK_THROWS_WITH(load_puppet_model((dir / "not.puppet").string()), Catch::Contains("not.puppet"));
+  std::string bytes;
+  {
+    std::ifstream f(file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  std::ofstream(dir / "cut.puppet", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  CHECK_THROWS_WITH(load_puppet_model((dir / "cut.puppet").string()), Catch::Contains("cut.puppet: truncated") || Catch::Contains("cut.puppet: corrupt"));
+  std::string v2 = bytes;
+  v2[8] = 2;  // the version field
+  std::ofstream(dir / "v2.puppet", std::ios::binary) << v2;
+  CHECK_THROWS_WITH(load_puppet_model((dir / "v2.puppet").string()), Catch::Contains("version 2"));
+  CHECK_THROWS_WITH(load_puppet_model((dir / "missing.puppet").string()), Catch::Contains("missing.puppet: puppet model not found"));
+}
