@@ -1,5 +1,14 @@
 cmake_minimum_required(VERSION 3.16)
-project(puppetry VERSION 0.1.0 DESCRIPTION "Performance-driven hybrid full-body character control" LANGUAGES CXX)
+# The version is stated once, in include/puppetry/version.hpp (PUPPETRY_VERSION_MAJOR/MINOR/PATCH).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/puppetry/version.hpp _puppetry_version_lines
+     REGEX "^#define PUPPETRY_VERSION_(MAJOR|MINOR|PATCH) +[0-9]+")
+foreach(_part MAJOR MINOR PATCH)
+  if(NOT _puppetry_version_lines MATCHES "PUPPETRY_VERSION_${_part} +([0-9]+)")
+    message(FATAL_ERROR "include/puppetry/version.hpp: no '#define PUPPETRY_VERSION_${_part} <number>'")
+  endif()
+  set(_puppetry_version_${_part} ${CMAKE_MATCH_1})
+endforeach()
+project(puppetry VERSION ${_puppetry_version_MAJOR}.${_puppetry_version_MINOR}.${_puppetry_version_PATCH} DESCRIPTION "Performance-driven hybrid full-body character control" LANGUAGES CXX)
 
 # Tests, examples and benchmarks are built only when puppetry is the top-level project
 # (add_subdirectory(puppetry) in an engine builds nothing but the interface targets).
@@ -14,6 +23,7 @@ option(PUPPETRY_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PUPPETRY_I
 option(PUPPETRY_INSTALL "Generate the install target" ${PUPPETRY_IS_TOP_LEVEL})
 option(PUPPETRY_SANITIZE "Build tests with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(PUPPETRY_TSAN "Build tests with ThreadSanitizer" OFF)
+option(PUPPETRY_BUILD_COMPILED "Build puppetry::compiled (src/: the default types instantiated once, the facade)" ON)
 option(PUPPETRY_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 option(PUPPETRY_TEST_SANITIZERS "Register the sanitizer trees (ASan+UBSan suite, TSan threads, fuzz regressions) as ctest tests" ${PUPPETRY_IS_TOP_LEVEL})
 
@@ -44,6 +54,31 @@ endif()
 if(PUPPETRY_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+endif()
+
+# --- the optional compiled unit: puppetry::compiled --------------------------------------------
+# A static library from src/*.cpp (globbed: src/instantiate.cpp instantiates the default types,
+# the facade sources join it). Linking it defines PUPPETRY_COMPILED, which turns on the matching
+# `extern template` declarations (include/puppetry/detail/compiled.hpp), so the linking TU does
+# not instantiate those types again. The test executables link it (tests/CMakeLists.txt).
+if(PUPPETRY_BUILD_COMPILED)
+  file(GLOB PUPPETRY_COMPILED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  list(SORT PUPPETRY_COMPILED_SOURCES)
+  add_library(puppetry_compiled STATIC ${PUPPETRY_COMPILED_SOURCES})
+  add_library(puppetry::compiled ALIAS puppetry_compiled)
+  set_target_properties(puppetry_compiled PROPERTIES EXPORT_NAME compiled OUTPUT_NAME puppetry
+                        POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(puppetry_compiled PUBLIC puppetry)
+  if(TARGET puppetry_formats)
+    target_link_libraries(puppetry_compiled PUBLIC puppetry_formats)
+  elseif(TARGET puppetry_json)
+    target_link_libraries(puppetry_compiled PUBLIC puppetry_json)
+  endif()
+  target_compile_definitions(puppetry_compiled INTERFACE PUPPETRY_COMPILED=1)
+  if(NOT PUPPETRY_IS_TOP_LEVEL)
+    set_target_properties(puppetry_compiled PROPERTIES EXCLUDE_FROM_ALL ON)  # built when linked
+  endif()
+  list(APPEND PUPPETRY_INSTALL_TARGETS puppetry_compiled)
 endif()
 
 if(PUPPETRY_IS_TOP_LEVEL)
@@ -87,6 +122,14 @@ endif()
 if(PUPPETRY_INSTALL)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/puppetry DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(TARGET puppetry_formats)
+    # COMPONENTS formats: the file-format readers, included as <adapters/asf/asf.hpp> etc. exactly
+    # as in the source tree (their include folder is include/puppetry_formats).
+    foreach(_dir asf bvh recording common)
+      install(DIRECTORY examples/adapters/${_dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/puppetry_formats/adapters
+              FILES_MATCHING PATTERN "*.hpp")
+    endforeach()
+  endif()
   install(TARGETS ${PUPPETRY_INSTALL_TARGETS} EXPORT puppetryTargets)
   install(EXPORT puppetryTargets NAMESPACE puppetry:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/puppetry)
   configure_package_config_file(cmake/puppetryConfig.cmake.in

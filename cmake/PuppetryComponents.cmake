@@ -1,6 +1,8 @@
 # Optional interface targets of puppetry, shared by the build tree and the installed package:
 #   puppetry::json  — headers that read/write JSON (nlohmann-json)
 #   puppetry::flann — FlannSearch (FLANN headers; liblz4 for FLANN's serialization symbols)
+#   puppetry::formats — the ASF/AMC, BVH and recording readers (<adapters/asf/asf.hpp>,
+#                     <adapters/bvh/bvh.hpp>, <adapters/recording/recording.hpp>); needs json
 # Each is defined only when its dependency is found; the core target never needs them.
 macro(puppetry_define_components)
   set(PUPPETRY_INSTALL_TARGETS puppetry)
@@ -11,6 +13,16 @@ macro(puppetry_define_components)
     set_target_properties(puppetry_json PROPERTIES EXPORT_NAME json)
     target_link_libraries(puppetry_json INTERFACE puppetry nlohmann_json::nlohmann_json)
     list(APPEND PUPPETRY_INSTALL_TARGETS puppetry_json)
+  endif()
+  if(TARGET puppetry_json)
+    add_library(puppetry_formats INTERFACE)
+    add_library(puppetry::formats ALIAS puppetry_formats)
+    set_target_properties(puppetry_formats PROPERTIES EXPORT_NAME formats)
+    target_link_libraries(puppetry_formats INTERFACE puppetry_json)
+    target_include_directories(puppetry_formats INTERFACE
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/examples>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/puppetry_formats>)
+    list(APPEND PUPPETRY_INSTALL_TARGETS puppetry_formats)
   endif()
   find_path(PUPPETRY_FLANN_INCLUDE_DIR flann/flann.hpp)
   find_library(PUPPETRY_LZ4_LIBRARY lz4)

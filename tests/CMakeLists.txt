@@ -8,11 +8,21 @@ include(Catch)
 add_library(puppetry_catch_main OBJECT support/catch_main.cpp)
 target_link_libraries(puppetry_catch_main PUBLIC Catch2::Catch2)
 
+# Each test executable is one unity translation unit (PUPPETRY_TEST_UNITY, on by default): the
+# library's inline code is compiled once per executable instead of once per test file, which is
+# most of the suite's build time (see docs/building.md). The test sources are unity-clean: no two
+# files of one executable define the same name at file scope (shared helpers live in
+# tests/support). -DPUPPETRY_TEST_UNITY=OFF builds one object per test file.
+option(PUPPETRY_TEST_UNITY "Build each test executable as one unity translation unit" ON)
+
 # puppetry_add_test(NAME name SOURCES a.cpp b.cpp [LIBS targets...])
 function(puppetry_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES} $<TARGET_OBJECTS:puppetry_catch_main>)
   target_link_libraries(${T_NAME} PRIVATE puppetry::puppetry Catch2::Catch2 ${T_LIBS})
+  if(TARGET puppetry::compiled)  # the default types instantiated once, not in every test
+    target_link_libraries(${T_NAME} PRIVATE puppetry::compiled)
+  endif()
   target_include_directories(${T_NAME} PRIVATE ${PUPPETRY_SOURCE_DIR}/tests/support ${PUPPETRY_SOURCE_DIR}/examples)
   target_compile_definitions(${T_NAME} PRIVATE
     PUPPETRY_SOURCE_DIR="${PUPPETRY_SOURCE_DIR}"
@@ -20,6 +30,9 @@ function(puppetry_add_test)
     PUPPETRY_BINARY_DIR="${CMAKE_BINARY_DIR}")
   if(NOT MSVC)
     target_compile_options(${T_NAME} PRIVATE -Wall -Wextra)
+  endif()
+  if(PUPPETRY_TEST_UNITY)
+    set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
   # -w NoTests: a registered name that matches no test case (a `;` in a name splits it) fails
   catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: " EXTRA_ARGS -w NoTests PROPERTIES TIMEOUT 600)

@@ -1,7 +1,6 @@
 // Zero-allocation test (ARCHITECTURE.md "runtime: no heap allocation after construction";
 // issue 6). Not a timing test: every runtime call below runs many times after construction and
 // one warm-up call, under a counting global allocator (alloc_hook.hpp), and must allocate nothing.
-// Each component's case is compiled in when its header is in the tree.
 #include <alloc_hook.hpp>
 
 #include <catch2/catch.hpp>
@@ -43,7 +42,6 @@ TEST_CASE("alloc hook: counts operator new, std::vector growth and malloc", "[al
   CHECK(allocations_during([] { volatile int x = 1; (void)x; }) == 0);
 }
 
-#if __has_include(<puppetry/recognition/feature_window.hpp>)
 #include <puppetry/recognition/feature_window.hpp>
 
 TEST_CASE("alloc: FeatureWindow::push allocates nothing", "[alloc]") {
@@ -54,9 +52,7 @@ TEST_CASE("alloc: FeatureWindow::push allocates nothing", "[alloc]") {
   });
   CHECK(n == 0);
 }
-#endif
 
-#if __has_include(<puppetry/recognition/paper/features.hpp>)
 #include <puppetry/recognition/paper/features.hpp>
 
 TEST_CASE("alloc: PaperFeatures::compute allocates nothing (15 and 31 joints)", "[alloc]") {
@@ -78,9 +74,7 @@ TEST_CASE("alloc: PaperFeatures::compute allocates nothing (15 and 31 joints)", 
     CHECK(valid != 0);
   }
 }
-#endif
 
-#if __has_include(<puppetry/recognition/heading_features.hpp>)
 #include <puppetry/recognition/heading_features.hpp>
 
 TEST_CASE("alloc: HeadingFeatures::compute allocates nothing", "[alloc]") {
@@ -100,9 +94,7 @@ TEST_CASE("alloc: HeadingFeatures::compute allocates nothing", "[alloc]") {
     CHECK(n == 0);
   }
 }
-#endif
 
-#if __has_include(<puppetry/recognition/paper/exhaustive_search.hpp>) && __has_include(<puppetry/recognition/paper/mask_search.hpp>)
 #include <puppetry/recognition/paper/exhaustive_search.hpp>
 #include <puppetry/recognition/paper/mask_search.hpp>
 
@@ -183,9 +175,7 @@ TEST_CASE("alloc: ExhaustiveSearch::run and MaskSearch::run allocate nothing", "
     CHECK(found > 0);
   }
 }
-#endif
 
-#if __has_include(<puppetry/recognition/recogniser.hpp>) && __has_include(<puppetry/recognition/motion_database.hpp>)
 #include <puppetry/recognition/motion_database.hpp>
 #include <puppetry/recognition/recogniser.hpp>
 
@@ -230,9 +220,7 @@ TEST_CASE("alloc: default Recogniser::push allocates nothing after construction 
     CHECK(not_dm > 0);
   }
 }
-#endif
 
-#if __has_include(<puppetry/recognition/paper/paper_recogniser.hpp>)
 #include <puppetry/recognition/paper/paper_recogniser.hpp>
 
 TEST_CASE("alloc: PaperRecogniser::recognise (features + gate + search) allocates nothing", "[alloc]") {
@@ -273,9 +261,7 @@ TEST_CASE("alloc: PaperRecogniser::recognise (features + gate + search) allocate
     CHECK(n == 0);
   }
 }
-#endif
 
-#if __has_include(<puppetry/recognition/knn_search.hpp>)
 #include <puppetry/recognition/knn_search.hpp>
 
 namespace {
@@ -310,7 +296,7 @@ TEST_CASE("alloc: BruteForceKnn::knn allocates nothing", "[alloc]") {
   CHECK(found == 640 * 14);
 }
 
-#if defined(PUPPETRY_TEST_HAVE_FLANN) && __has_include(<puppetry/recognition/flann_search.hpp>)
+#if defined(PUPPETRY_TEST_HAVE_FLANN)
 #include <puppetry/recognition/flann_search.hpp>
 
 TEST_CASE("alloc: FlannSearch kNN queries allocate nothing (exact kd-tree, linear)", "[alloc]") {
@@ -355,9 +341,7 @@ TEST_CASE("alloc: FlannSearch single kd-tree allocates only FLANN's own per-quer
   CHECK(a <= 640);
 }
 #endif
-#endif
 
-#if __has_include(<puppetry/control/controller.hpp>) && __has_include("../controller/scenario.hpp")
 #include "../controller/scenario.hpp"  // the controller tests' synthetic CMU-like library and performer
 #include <puppetry/control/controller.hpp>
 
@@ -419,7 +403,6 @@ TEST_CASE("alloc: Controller::update allocates nothing after warm-up (scripted M
   CHECK(modes[2] > 0);
 }
 
-#if __has_include(<puppetry/recognition/recogniser.hpp>) && __has_include(<puppetry/recognition/motion_database.hpp>)
 TEST_CASE("alloc: Controller<Recogniser>::update (default recogniser) allocates nothing after warm-up", "[alloc]") {
   using namespace puppetry;
   const Skeleton character = synth::cmu_like(1.0), performer = synth::cmu_like(0.9);
@@ -440,9 +423,7 @@ TEST_CASE("alloc: Controller<Recogniser>::update (default recogniser) allocates 
   int modes[3] = {0, 0, 0};
   CHECK(controller_allocations(ctl, frames, 90, modes) == 0);
 }
-#endif
 
-#if __has_include(<puppetry/recognition/paper/paper_recogniser.hpp>)
 namespace {
 /// The paper's recogniser behind the Controller's push() concept (as puppetry-bench does).
 struct PaperPush {
@@ -475,5 +456,3 @@ TEST_CASE("alloc: Controller::update with the paper's recogniser (MaskSearch) al
   int modes[3] = {0, 0, 0};
   CHECK(controller_allocations(ctl, frames, 90, modes) == 0);
 }
-#endif
-#endif

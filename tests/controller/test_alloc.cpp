@@ -1,44 +1,14 @@
 // Controller::update allocates nothing after construction and warm-up (DESIGN.md: runtime jobs
-// do not allocate): global operator new / delete are counted in this test executable.
+// do not allocate): every allocation in this executable is counted (tests/support/alloc_hook.hpp).
+#include <alloc_hook.hpp>  // tests/support: the one counting allocator (this TU only)
+
 #include <puppetry/control/controller.hpp>
 
 #include "scenario.hpp"
 
 #include <catch2/catch.hpp>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<long> g_news{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-// The nothrow forms too (Catch2 registers test cases with `new (std::nothrow)`): under
-// AddressSanitizer the default nothrow new is ASan's own and does not call the replaced
-// operator new, so its blocks reached the replaced delete's std::free — an alloc-dealloc
-// mismatch report when the full suite first ran under ASan (at exit, in Catch's cleanup).
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try {
-    return operator new(n);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include <vector>
 
 using namespace puppetry;
 using synth::V;
@@ -79,20 +49,21 @@ TEST_CASE("Controller::update allocates nothing after construction (all modes, E
   }
   for (int k = 0; k < 12; ++k) ctl.update(frames[k], dt);  // warm-up (calibration happens here)
   int modes = 0;
-  g_news = 0;
-  g_counting = true;
-  ::operator delete(::operator new(16));  // the hook counts (a direct call cannot be elided)
-  { std::vector<int> v(8, 1); REQUIRE(v[7] == 1); }
-  g_counting = false;
-  REQUIRE(g_news.load() == 2);
-  g_news = 0;
-  g_counting = true;
-  for (std::size_t k = 12; k < frames.size(); ++k) {
-    const CharacterState& st = ctl.update(frames[k], dt);
-    modes |= 1 << static_cast<int>(st.mode);
-  }
-  g_counting = false;
-  CHECK(g_news.load() == 0);
+  int seven = 0;
+  const long long probe = allocations_during([&] {
+    ::operator delete(::operator new(16));  // the hook counts (a direct call cannot be elided)
+    std::vector<int> v(8, 1);
+    seven = v[7];
+  });
+  REQUIRE(seven == 1);
+  REQUIRE(probe == 2);
+  const long long n = allocations_during([&] {
+    for (std::size_t k = 12; k < frames.size(); ++k) {
+      const CharacterState& st = ctl.update(frames[k], dt);
+      modes |= 1 << static_cast<int>(st.mode);
+    }
+  });
+  CHECK(n == 0);
   CHECK(modes == 7);  // DM, MC and HC all ran
   CHECK(ctl.state().pose.valid());
 }

@@ -5,12 +5,15 @@
 
 #include <catch2/catch.hpp>
 
+#include "test_text.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 using namespace puppetry;
+using namespace puppetry_test;
 using namespace puppetry::datasets;
 namespace fs = std::filesystem;
 
@@ -43,14 +46,6 @@ bool all_finite(const DatasetFrames& d) {
       if (!f.position[j].allFinite() || !std::isfinite(f.confidence[j])) return false;
   }
   return true;
-}
-
-std::string write_text(const std::string& name, const std::string& text) {
-  auto dir = fs::temp_directory_path() / "puppetry_test_inputs";
-  fs::create_directories(dir);
-  auto p = dir / name;
-  std::ofstream(p, std::ios::binary) << text;
-  return p.string();
 }
 
 std::string ut_line(int id, double x = 0.1) {

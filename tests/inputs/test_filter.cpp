@@ -13,7 +13,7 @@
 using namespace puppetry;
 
 TEST_CASE("One Euro filter: smooths a still noisy point, follows a moving one", "[inputs][filter]") {
-  detail::Rng rng(3);
+  puppetry::detail::Rng rng(3);
   OneEuroFilter f;
   double s_raw = 0, s_f = 0;
   for (int k = 0; k < 3000; ++k) {

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "test_text.hpp"
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -9,15 +11,10 @@
 #include <sstream>
 
 using namespace puppetry;
+using namespace puppetry_test;
 using namespace puppetry::recording;
 
 namespace {
-std::filesystem::path tmp_file(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / "puppetry_test_inputs";
-  std::filesystem::create_directories(dir);
-  return dir / name;
-}
-
 std::vector<TrackerFrame> random_frames(int n, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
@@ -35,12 +32,6 @@ std::vector<TrackerFrame> random_frames(int n, unsigned seed) {
     v.push_back(f);
   }
   return v;
-}
-
-std::string write_text(const std::string& name, const std::string& text) {
-  auto p = tmp_file(name);
-  std::ofstream(p, std::ios::binary) << text;
-  return p.string();
 }
 
 const std::string kHeader15 = header_line(Header{});
@@ -74,7 +65,7 @@ TEST_CASE("recording: record then play back is bit-identical", "[inputs][recordi
   const auto frames = random_frames(200, 7);
   std::vector<Eigen::Quaterniond> q(kTrackerJointCount);
   for (int j = 0; j < kTrackerJointCount; ++j) q[j] = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * j + 1e-9, Eigen::Vector3d(1, 2, 3).normalized()));
-  const auto path = tmp_file("roundtrip.jsonl").string();
+  const auto path = temp_file("roundtrip.jsonl").string();
   {
     Header h;
     h.source = "unit test";
@@ -115,7 +106,7 @@ TEST_CASE("recording: record then play back is bit-identical", "[inputs][recordi
 }
 
 TEST_CASE("recording: a recorded source replays through MappedSource", "[inputs][recording]") {
-  const auto path = tmp_file("v1.jsonl").string();
+  const auto path = temp_file("v1.jsonl").string();
   Header h;
   h.joints = kinect_v1_map().source;
   h.rate = 30;
@@ -226,7 +217,7 @@ TEST_CASE("recording: real UTKinect and MSR frames round-trip bit-identically", 
     h.joints = d.joints;
     h.rate = d.rate;
     h.source = d.path;
-    const auto path = tmp_file("real.jsonl").string();
+    const auto path = temp_file("real.jsonl").string();
     write_recording(path, h, d.frames);
     const auto r = read_recording(path);
     REQUIRE(r.frames.size() == d.frames.size());
@@ -246,7 +237,7 @@ TEST_CASE("recording: real UTKinect and MSR frames round-trip bit-identically", 
 #include <puppetry/input/tracker_normaliser.hpp>
 
 TEST_CASE("recording: several bodies per instant replay through FollowedBody", "[inputs][recording]") {
-  const auto path = tmp_file("bodies.jsonl").string();
+  const auto path = temp_file("bodies.jsonl").string();
   {
     Recorder rec(path, Header{});
     for (int k = 0; k < 30; ++k) {

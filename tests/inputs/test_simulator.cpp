@@ -10,11 +10,8 @@
 
 #include <cstring>
 
-#if __has_include(<adapters/asf/asf.hpp>) && __has_include(<adapters/asf/clip_index.hpp>)
 #include <adapters/asf/asf.hpp>
 #include <adapters/asf/clip_index.hpp>
-#define PUPPETRY_HAVE_ASF 1
-#endif
 
 using namespace puppetry;
 
@@ -246,7 +243,6 @@ TEST_CASE("simulated tilted sensor: floor plane and standing calibration undo th
   for (int j = 0; j < 15; ++j) CHECK(std::abs(g.position[j].y() - truth[0].position[j].y()) < 0.01);
 }
 
-#ifdef PUPPETRY_HAVE_ASF
 TEST_CASE("simulator on real CMU clips: Kinect v1 frames, splice of a real arm", "[inputs][simulator][data]") {
   const auto dir = puppetry_test::cmu_dir();
   PUPPETRY_REQUIRE_DATA(dir, "CMU clips");
@@ -291,7 +287,6 @@ TEST_CASE("simulator on real CMU clips: Kinect v1 frames, splice of a real arm",
   }
   CHECK(worst < 1e-9);
 }
-#endif
 
 TEST_CASE("a jittered, gappy simulated stream resampled to 30 Hz is close to the clean one", "[inputs][simulator][normaliser]") {
   const Clip walk = synthetic::walk_clip(1.0, 0.0, 6.0);

@@ -6,14 +6,15 @@
 
 #include <catch2/catch.hpp>
 
+#include "test_text.hpp"
+
 #include <sstream>
 #include <string>
 
 using namespace puppetry;
+using namespace puppetry_test;
 
 namespace {
-
-const double kDeg = asf::kPi / 180.0;
 
 asf::Asf asf_from(const std::string& s, const std::string& name = "test.asf") {
   std::istringstream in(s);
@@ -28,16 +29,6 @@ Clip amc_from(const asf::Asf& a, const std::string& s, double fps = 120.0, const
 Eigen::Quaterniond rx(double d) { return Eigen::Quaterniond(Eigen::AngleAxisd(d * kDeg, Eigen::Vector3d::UnitX())); }
 Eigen::Quaterniond ry(double d) { return Eigen::Quaterniond(Eigen::AngleAxisd(d * kDeg, Eigen::Vector3d::UnitY())); }
 Eigen::Quaterniond rz(double d) { return Eigen::Quaterniond(Eigen::AngleAxisd(d * kDeg, Eigen::Vector3d::UnitZ())); }
-
-bool same_rotation(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double tol = 1e-9) {
-  return std::abs(std::abs(a.normalized().dot(b.normalized())) - 1.0) < tol;
-}
-
-std::string replace(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  REQUIRE(p != std::string::npos);
-  return s.replace(p, from.size(), to);
-}
 
 std::string to_crlf(const std::string& s) {
   std::string r;
@@ -82,7 +73,7 @@ TEST_CASE("ASF units: lengths in metres = value * 0.0254 / length-unit", "[io][a
   CHECK((inch.skeleton.tips[3] - Eigen::Vector3d(0, 0, 2 * 0.0254)).norm() < 1e-12);
   CHECK(inch.skeleton.tips[0].norm() == 0.0);
 
-  const asf::Asf cmu = asf_from(replace(io_samples::kAsf, "length 1.0", "length 0.45"));
+  const asf::Asf cmu = asf_from(replace_once(io_samples::kAsf, "length 1.0", "length 0.45"));
   CHECK(cmu.metres_per_unit == Approx(0.0254 / 0.45));
   CHECK(cmu.metres_per_unit == Approx(0.056444).epsilon(1e-4));
   CHECK(cmu.skeleton.offsets[2].y() == Approx(10 / 0.45 * 0.0254));
@@ -122,7 +113,7 @@ TEST_CASE("ASF rotation: local = C * M * C^-1, C from axis, M in dof order", "[i
 
 TEST_CASE("ASF axis order and root order/axis permutations", "[io][asf]") {
   // axis "30 0 90 ZYX": Z applied first => C = Rx(30) * Ry(0) * Rz(90).
-  asf::Asf a = asf_from(replace(io_samples::kAsf, "axis 0 0 90  XYZ", "axis 30 0 90 ZYX"));
+  asf::Asf a = asf_from(replace_once(io_samples::kAsf, "axis 0 0 90  XYZ", "axis 30 0 90 ZYX"));
   CHECK(a.bones[1].axis_order == "ZYX");
   CHECK(same_rotation(a.axis_rotation[1], rx(30) * rz(90)));
   CHECK(same_rotation(asf::euler_rotation(Eigen::Vector3d(0.1, 0.2, 0.3), "XYZ"),
@@ -131,18 +122,18 @@ TEST_CASE("ASF axis order and root order/axis permutations", "[io][asf]") {
                           Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))));
 
   // Root channels in another order, rotations composed in the root's axis order (ZYX: Z first).
-  std::string s = replace(io_samples::kAsf, "order TX TY TZ RX RY RZ", "order RX RY RZ TX TY TZ");
-  s = replace(s, "   axis XYZ\n", "   axis ZYX\n");
+  std::string s = replace_once(io_samples::kAsf, "order TX TY TZ RX RY RZ", "order RX RY RZ TX TY TZ");
+  s = replace_once(s, "   axis XYZ\n", "   axis ZYX\n");
   a = asf_from(s);
   CHECK(a.bones[0].axis_order == "ZYX");
-  std::string m = replace(io_samples::kAmc, "root 1 2 3 0 0 0", "root 10 20 30 1 2 3");
+  std::string m = replace_once(io_samples::kAmc, "root 1 2 3 0 0 0", "root 10 20 30 1 2 3");
   const Clip c = amc_from(a, m);
   CHECK((c.frames[0].root - Eigen::Vector3d(1, 2, 3) * 0.0254).norm() < 1e-12);
   CHECK(same_rotation(c.frames[0].local[0], rx(10) * ry(20) * rz(30)));
 
   // Root with a subset of channels: missing translation axes keep :root position.
-  s = replace(io_samples::kAsf, "order TX TY TZ RX RY RZ", "order TY RY");
-  s = replace(s, "position 0 0 0", "position 4 5 6");
+  s = replace_once(io_samples::kAsf, "order TX TY TZ RX RY RZ", "order TY RY");
+  s = replace_once(s, "position 0 0 0", "position 4 5 6");
   a = asf_from(s);
   CHECK(a.channel_count == 2 + 1 + 2);
   CHECK((a.skeleton.offsets[0] - Eigen::Vector3d(4, 5, 6) * 0.0254).norm() < 1e-12);
@@ -151,16 +142,16 @@ TEST_CASE("ASF axis order and root order/axis permutations", "[io][asf]") {
   CHECK(same_rotation(d.frames[0].local[0], ry(90)));
 
   // Root orientation: rest frame rotated; world-aligned rotation is C * M * C^-1.
-  s = replace(io_samples::kAsf, "orientation 0 0 0", "orientation 0 90 0");
+  s = replace_once(io_samples::kAsf, "orientation 0 0 0", "orientation 0 90 0");
   a = asf_from(s);
   const Clip e = amc_from(a, "1\nroot 0 0 0 30 0 0\na 0\nb 0 0\n");
   CHECK(same_rotation(e.frames[0].local[0], ry(90) * rx(30) * ry(-90)));
 }
 
 TEST_CASE("ASF radians: angle rad and AMC :RADIANS", "[io][asf]") {
-  std::string s = replace(io_samples::kAsf, "angle deg", "angle rad");
-  s = replace(s, "axis 0 0 90  XYZ", "axis 0 0 1.5707963267948966 XYZ");
-  s = replace(s, "limits (-10.0 10.0)", "limits (-0.1 0.1)");
+  std::string s = replace_once(io_samples::kAsf, "angle deg", "angle rad");
+  s = replace_once(s, "axis 0 0 90  XYZ", "axis 0 0 1.5707963267948966 XYZ");
+  s = replace_once(s, "limits (-10.0 10.0)", "limits (-0.1 0.1)");
   const asf::Asf a = asf_from(s);
   CHECK_FALSE(a.units.degrees);
   CHECK(a.bones[2].limits[0].second == Approx(0.1));
@@ -176,7 +167,7 @@ TEST_CASE("ASF radians: angle rad and AMC :RADIANS", "[io][asf]") {
 }
 
 TEST_CASE("ASF dof subsets with translations and bone stretch are read", "[io][asf]") {
-  std::string s = replace(io_samples::kAsf, "    dof rz rx\n    limits (-10.0 10.0)\n           (-20.0 20.0)\n",
+  std::string s = replace_once(io_samples::kAsf, "    dof rz rx\n    limits (-10.0 10.0)\n           (-20.0 20.0)\n",
                           "    dof tx ty rz l\n    limits (-1 1) (-1 1)\n      (-inf inf)\n      (0 2)\n");
   const asf::Asf a = asf_from(s);
   REQUIRE(a.bones[2].dofs.size() == 4);
@@ -191,12 +182,12 @@ TEST_CASE("ASF dof subsets with translations and bone stretch are read", "[io][a
 }
 
 TEST_CASE("ASF limits on one line, spread over lines, and bones without limits", "[io][asf]") {
-  const std::string s = replace(io_samples::kAsf, "    limits (-10.0 10.0)\n           (-20.0 20.0)\n",
+  const std::string s = replace_once(io_samples::kAsf, "    limits (-10.0 10.0)\n           (-20.0 20.0)\n",
                                 "    limits (-10.0 10.0) ( -20 20 )\n");
   const asf::Asf a = asf_from(s);
   REQUIRE(a.bones[2].limits.size() == 2);
   CHECK(a.bones[2].limits[1].first == Approx(-20 * kDeg));
-  const asf::Asf b = asf_from(replace(io_samples::kAsf, "    limits (-180.0 180.0)\n", ""));
+  const asf::Asf b = asf_from(replace_once(io_samples::kAsf, "    limits (-180.0 180.0)\n", ""));
   CHECK(b.bones[1].limits.empty());
 }
 

@@ -6,22 +6,19 @@
 
 #include <catch2/catch.hpp>
 
+#include "test_text.hpp"
+
 #include <filesystem>
 #include <random>
 #include <sstream>
 
 using namespace puppetry;
+using namespace puppetry_test;
 
 namespace {
 
-const double kDeg = bvh::kPi / 180.0;
-
 Eigen::Quaterniond rot(int axis, double deg) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::Unit(axis)));
-}
-
-bool same_rotation(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double tol = 1e-9) {
-  return std::abs(std::abs(a.normalized().dot(b.normalized())) - 1.0) < tol;
 }
 
 bvh::BvhFile bvh_from(const std::string& s, bvh::ReadOptions opt = {}) { return bvh::parse_bvh_text(s, "test.bvh", opt); }

@@ -9,21 +9,19 @@
 
 #include <catch2/catch.hpp>
 
+#include "test_text.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 
 using namespace puppetry;
+using namespace puppetry_test;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string replace(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  if (p == std::string::npos) FAIL("test table: '" << from << "' not found");
-  return s.replace(p, from.size(), to);
-}
 std::string cut(const std::string& s, const std::string& from, const std::string& to) {
   const auto a = s.find(from);
   const auto b = to.empty() ? s.size() : s.find(to, a);
@@ -93,29 +91,29 @@ TEST_CASE("malformed input table: every file rejected with file, line and what w
       {ASF, "missing :bonedata", cut(A, ":bonedata", ":hierarchy"), ":hierarchy", 0, "missing ':bonedata'"},
       {ASF, "missing :root", cut(A, ":root", ":bonedata"), "", 0, "missing ':root'"},
       {ASF, "missing :hierarchy", cut(A, ":hierarchy", ""), "", 0, "missing ':hierarchy'"},
-      {ASF, "hierarchy names a bone not in :bonedata", replace(A, "    a b\n", "    a b x\n"), "    a b x", 0,
+      {ASF, "hierarchy names a bone not in :bonedata", replace_once(A, "    a b\n", "    a b x\n"), "    a b x", 0,
        "bone 'x' in :hierarchy is not defined in :bonedata"},
-      {ASF, "bone unknown to :hierarchy", replace(A, "root a c\n", "root a\n"), "id 3", -1, "'c' is not attached"},
-      {ASF, "cycle", replace(replace(A, "root a c\n", "root c\n"), "    a b\n", "    a b\n    b a\n"), "    b a", 0, "cycle"},
-      {ASF, "two parents", replace(A, "    a b\n", "    a b\n    c b\n"), "    c b", 0, "two parents"},
-      {ASF, "root as a child", replace(A, "    a b\n", "    a root\n"), "    a root", 0, "'root' cannot be a child"},
-      {ASF, "limits fewer than dofs", replace(A, "           (-20.0 20.0)\n", ""), "limits (-10.0 10.0)", 0,
+      {ASF, "bone unknown to :hierarchy", replace_once(A, "root a c\n", "root a\n"), "id 3", -1, "'c' is not attached"},
+      {ASF, "cycle", replace_once(replace_once(A, "root a c\n", "root c\n"), "    a b\n", "    a b\n    b a\n"), "    b a", 0, "cycle"},
+      {ASF, "two parents", replace_once(A, "    a b\n", "    a b\n    c b\n"), "    c b", 0, "two parents"},
+      {ASF, "root as a child", replace_once(A, "    a b\n", "    a root\n"), "    a root", 0, "'root' cannot be a child"},
+      {ASF, "limits fewer than dofs", replace_once(A, "           (-20.0 20.0)\n", ""), "limits (-10.0 10.0)", 0,
        "expected 2 limit pairs"},
-      {ASF, "non-numeric length", replace(A, "length 5", "length five"), "length five", 0, "expected a number for length"},
-      {ASF, "NaN direction", replace(A, "direction 0 0 1", "direction 0 nan 1"), "direction 0 nan 1", 0, "expected a number"},
-      {ASF, "direction with 2 numbers", replace(A, "direction 1 0 0", "direction 1 0"), "direction 1 0", 0,
+      {ASF, "non-numeric length", replace_once(A, "length 5", "length five"), "length five", 0, "expected a number for length"},
+      {ASF, "NaN direction", replace_once(A, "direction 0 0 1", "direction 0 nan 1"), "direction 0 nan 1", 0, "expected a number"},
+      {ASF, "direction with 2 numbers", replace_once(A, "direction 1 0 0", "direction 1 0"), "direction 1 0", 0,
        "expected 3 values for direction"},
-      {ASF, "unknown dof", replace(A, "dof rz rx", "dof rz rw"), "dof rz rw", 0, "expected a dof"},
-      {ASF, "repeated dof", replace(A, "dof rz rx", "dof rz rz"), "dof rz rz", 0, "repeated"},
-      {ASF, "bone without end", replace(A, "     axis 0 0 0 XYZ\n  end\n:hierarchy", "     axis 0 0 0 XYZ\n:hierarchy"),
+      {ASF, "unknown dof", replace_once(A, "dof rz rx", "dof rz rw"), "dof rz rw", 0, "expected a dof"},
+      {ASF, "repeated dof", replace_once(A, "dof rz rx", "dof rz rz"), "dof rz rz", 0, "repeated"},
+      {ASF, "bone without end", replace_once(A, "     axis 0 0 0 XYZ\n  end\n:hierarchy", "     axis 0 0 0 XYZ\n:hierarchy"),
        ":hierarchy", 0, "expected 'end'"},
-      {ASF, "bad angle unit", replace(A, "angle deg", "angle grad"), "angle grad", 0, "'deg' or 'rad'"},
-      {ASF, "zero length unit", replace(A, "length 1.0", "length 0"), "length 0", 0, "positive length unit"},
-      {ASF, "bad axis order", replace(A, "axis 0 0 90  XYZ", "axis 0 0 90 XXY"), "axis 0 0 90 XXY", 0, "rotation order"},
-      {ASF, "repeated bone name", replace(A, "name c", "name a"), "id 3", -1, "repeated"},
-      {ASF, "unknown bone keyword", replace(A, "     id 2", "     idx 2"), "idx 2", 0, "unknown bone keyword"},
-      {ASF, "unknown root keyword", replace(A, "   axis XYZ\n", "   axes XYZ\n"), "axes XYZ", 0, "unknown :root keyword"},
-      {ASF, "bad root channel", replace(A, "order TX TY TZ RX RY RZ", "order TX TY TW RX RY RZ"), "order TX", 0,
+      {ASF, "bad angle unit", replace_once(A, "angle deg", "angle grad"), "angle grad", 0, "'deg' or 'rad'"},
+      {ASF, "zero length unit", replace_once(A, "length 1.0", "length 0"), "length 0", 0, "positive length unit"},
+      {ASF, "bad axis order", replace_once(A, "axis 0 0 90  XYZ", "axis 0 0 90 XXY"), "axis 0 0 90 XXY", 0, "rotation order"},
+      {ASF, "repeated bone name", replace_once(A, "name c", "name a"), "id 3", -1, "repeated"},
+      {ASF, "unknown bone keyword", replace_once(A, "     id 2", "     idx 2"), "idx 2", 0, "unknown bone keyword"},
+      {ASF, "unknown root keyword", replace_once(A, "   axis XYZ\n", "   axes XYZ\n"), "axes XYZ", 0, "unknown :root keyword"},
+      {ASF, "bad root channel", replace_once(A, "order TX TY TZ RX RY RZ", "order TX TY TW RX RY RZ"), "order TX", 0,
        "expected a root channel"},
       {ASF, "text before any section", "hello world\n" + A, "", 1, "not an ASF file"},
       {ASF, "binary data", std::string(":version\n\0\x01\x02", 12), "", 1, "NUL"},
@@ -123,38 +121,38 @@ TEST_CASE("malformed input table: every file rejected with file, line and what w
       {AMC, "empty file", "", "", 1, "empty file"},
       {AMC, "not an AMC at all (an ASF)", A, "mass 1.0", 0, "expected a frame number"},
       {AMC, "no frames", ":FULLY-SPECIFIED\n:DEGREES\n", "", 0, "no frames"},
-      {AMC, "dof count mismatch", replace(M, "a 90\n", "a 90 1\n"), "a 90 1", 0, "has 2 values, expected 1"},
-      {AMC, "truncated frame", replace(M, "b -30 0\n", ""), "a 45", 0, "truncated frame 2"},
-      {AMC, "truncated line", replace(M, "b -30 0\n", "b -30"), "b -30", 0, "has 1 values, expected 2"},
-      {AMC, "non-numeric value", replace(M, "b 30 40", "b 30 forty"), "b 30 forty", 0, "expected a finite number"},
-      {AMC, "NaN value", replace(M, "a 45", "a nan"), "a nan", 0, "expected a finite number"},
-      {AMC, "overflowing value", replace(M, "a 90\n", "a 1e999\n"), "a 1e999", 0, "expected a finite number"},
-      {AMC, "unknown bone", replace(M, "b 30 40", "z 30 40"), "z 30 40", 0, "not in the skeleton"},
-      {AMC, "bone twice in a frame", replace(M, "b 30 40\n", "b 30 40\nb 1 2\n"), "b 1 2", 0, "appears twice"},
-      {AMC, "frame number gap", replace(M, "2\nroot 1.5", "3\nroot 1.5"), "3\nroot 1.5", 0, "expected frame number 2"},
+      {AMC, "dof count mismatch", replace_once(M, "a 90\n", "a 90 1\n"), "a 90 1", 0, "has 2 values, expected 1"},
+      {AMC, "truncated frame", replace_once(M, "b -30 0\n", ""), "a 45", 0, "truncated frame 2"},
+      {AMC, "truncated line", replace_once(M, "b -30 0\n", "b -30"), "b -30", 0, "has 1 values, expected 2"},
+      {AMC, "non-numeric value", replace_once(M, "b 30 40", "b 30 forty"), "b 30 forty", 0, "expected a finite number"},
+      {AMC, "NaN value", replace_once(M, "a 45", "a nan"), "a nan", 0, "expected a finite number"},
+      {AMC, "overflowing value", replace_once(M, "a 90\n", "a 1e999\n"), "a 1e999", 0, "expected a finite number"},
+      {AMC, "unknown bone", replace_once(M, "b 30 40", "z 30 40"), "z 30 40", 0, "not in the skeleton"},
+      {AMC, "bone twice in a frame", replace_once(M, "b 30 40\n", "b 30 40\nb 1 2\n"), "b 1 2", 0, "appears twice"},
+      {AMC, "frame number gap", replace_once(M, "2\nroot 1.5", "3\nroot 1.5"), "3\nroot 1.5", 0, "expected frame number 2"},
       {AMC, "binary data", std::string("1\nroot \0\0\0", 10), "", 2, "NUL"},
       // ---- BVH
       {BVH, "empty file", "", "", 1, "empty file"},
       {BVH, "not a BVH at all (an ASF)", A, "", 1, "not a BVH file"},
-      {BVH, "missing closing brace", replace(B, "\t}\n}\nMOTION", "\t}\nMOTION"), "MOTION", 0, "missing '}'"},
+      {BVH, "missing closing brace", replace_once(B, "\t}\n}\nMOTION", "\t}\nMOTION"), "MOTION", 0, "missing '}'"},
       {BVH, "missing MOTION", cut(B, "MOTION", ""), "", 0, "missing MOTION"},
-      {BVH, "truncated motion", replace(B, "20 91 5 90 0 0 0 0 45 -5\n", ""), "10 90 0", 0, "truncated"},
-      {BVH, "value count mismatch", replace(B, "0 0 45 -5", "0 0 45"), "20 91 5", 0, "has 9 values, expected 10"},
-      {BVH, "NaN in motion", replace(B, "0 0 45 -5", "0 0 45 nan"), "20 91 5", 0, "expected a finite number"},
-      {BVH, "more frames than declared", replace(B, "Frames: 2", "Frames: 1"), "20 91 5", 0, "more frames"},
-      {BVH, "bad channel name", replace(B, "CHANNELS 1 Xrotation", "CHANNELS 1 Xrot"), "CHANNELS 1 Xrot", 0,
+      {BVH, "truncated motion", replace_once(B, "20 91 5 90 0 0 0 0 45 -5\n", ""), "10 90 0", 0, "truncated"},
+      {BVH, "value count mismatch", replace_once(B, "0 0 45 -5", "0 0 45"), "20 91 5", 0, "has 9 values, expected 10"},
+      {BVH, "NaN in motion", replace_once(B, "0 0 45 -5", "0 0 45 nan"), "20 91 5", 0, "expected a finite number"},
+      {BVH, "more frames than declared", replace_once(B, "Frames: 2", "Frames: 1"), "20 91 5", 0, "more frames"},
+      {BVH, "bad channel name", replace_once(B, "CHANNELS 1 Xrotation", "CHANNELS 1 Xrot"), "CHANNELS 1 Xrot", 0,
        "expected a channel name"},
-      {BVH, "channel count mismatch", replace(B, "CHANNELS 1 Xrotation", "CHANNELS 2 Xrotation"), "CHANNELS 2", 0,
+      {BVH, "channel count mismatch", replace_once(B, "CHANNELS 1 Xrotation", "CHANNELS 2 Xrotation"), "CHANNELS 2", 0,
        "lists only 1"},
-      {BVH, "non-numeric OFFSET", replace(B, "OFFSET 0 50 0", "OFFSET 0 fifty 0"), "OFFSET 0 fifty", 0,
+      {BVH, "non-numeric OFFSET", replace_once(B, "OFFSET 0 50 0", "OFFSET 0 fifty 0"), "OFFSET 0 fifty", 0,
        "expected a number in OFFSET"},
-      {BVH, "zero frame time", replace(B, "Frame Time: 0.0333333", "Frame Time: 0"), "Frame Time", 0, "positive frame time"},
-      {BVH, "JOINT before ROOT", replace(B, "ROOT Hips", "JOINT Hips"), "JOINT Hips", 0, "expected ROOT"},
-      {BVH, "repeated joint name", replace(B, "JOINT LeftUpLeg", "JOINT Spine"), "JOINT Spine\n\t{\n\t\tOFFSET 10", 0,
+      {BVH, "zero frame time", replace_once(B, "Frame Time: 0.0333333", "Frame Time: 0"), "Frame Time", 0, "positive frame time"},
+      {BVH, "JOINT before ROOT", replace_once(B, "ROOT Hips", "JOINT Hips"), "JOINT Hips", 0, "expected ROOT"},
+      {BVH, "repeated joint name", replace_once(B, "JOINT LeftUpLeg", "JOINT Spine"), "JOINT Spine\n\t{\n\t\tOFFSET 10", 0,
        "repeated"},
-      {BVH, "garbage in hierarchy", replace(B, "\t\tOFFSET 0 10 0\n", "\t\tOFFSET 0 10 0\n\t\tSCALE 2\n"), "SCALE 2", 0,
+      {BVH, "garbage in hierarchy", replace_once(B, "\t\tOFFSET 0 10 0\n", "\t\tOFFSET 0 10 0\n\t\tSCALE 2\n"), "SCALE 2", 0,
        "expected ROOT, JOINT"},
-      {BVH, "bad Frames line", replace(B, "Frames: 2", "Frames: two"), "Frames: two", 0, "expected 'Frames: <count>'"},
+      {BVH, "bad Frames line", replace_once(B, "Frames: 2", "Frames: two"), "Frames: two", 0, "expected 'Frames: <count>'"},
   };
 
   // Clip-index cases need real files on disk (paths are checked).

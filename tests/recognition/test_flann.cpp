@@ -3,7 +3,7 @@
 #include <puppetry/recognition/flann_search.hpp>
 #include <puppetry/recognition/knn_search.hpp>
 
-#include "alloc_counter.hpp"
+#include <alloc_count.hpp>  // tests/support; the hook is alloc_hook.cpp
 
 #include <catch2/catch.hpp>
 
@@ -135,7 +135,7 @@ TEST_CASE("kNN engines: allocation per query, NaN queries, errors", "[recognitio
   const auto v = query(rng, d, 1);
   int idx[5];
   float dist[5];
-  auto allocs = [](auto&& f) { return puppetry_rec_test::allocations_per_call(f); };
+  auto allocs = [](auto&& f) { return alloc_hook::allocations_per_call(f); };
   const double a_bf = allocs([&] { bf.knn(v.data(), 5, idx, dist); });
   const double a_single = allocs([&] { single.knn(v.data(), 5, idx, dist); });
   const double a_kd1 = allocs([&] { kd1.knn(v.data(), 5, idx, dist); });

@@ -2,7 +2,7 @@
 // labels and gate, Sect. 4.3 table, Sect. 4.4 thresholds and search) on a synthetic performer.
 #include <puppetry/recognition/paper/paper_recogniser.hpp>
 
-#include "alloc_counter.hpp"
+#include <alloc_count.hpp>  // tests/support; the hook is alloc_hook.cpp
 
 #include <catch2/catch.hpp>
 
@@ -163,8 +163,8 @@ TEST_CASE("PaperRecogniser: window in, Intention out on a synthetic performer", 
 
   // The per-frame step does not allocate.
   const FeatureWindow w = window_at(styles[4], 0.25, n);
-  CHECK(puppetry_rec_test::allocations_per_call([&] { rec.recognise(w, in); }) == 0.0);
-  CHECK(puppetry_rec_test::allocations_per_call([&] { ex.recognise(w, in); }) == 0.0);
+  CHECK(alloc_hook::allocations_per_call([&] { rec.recognise(w, in); }) == 0.0);
+  CHECK(alloc_hook::allocations_per_call([&] { ex.recognise(w, in); }) == 0.0);
 
   // A window too short for velocities: every feature NaN, DM (never UB).
   FeatureWindow one(8);

@@ -4,19 +4,15 @@
 // Replaces every form of the global operator new / delete (C++17, incl. aligned and nothrow)
 // and, on glibc without AddressSanitizer, also interposes malloc/calloc/realloc/free and the
 // aligned C allocators (Eigen's dynamic matrices allocate with std::malloc, not operator new).
-// Every allocation increments a counter; allocation_count() reads it.
+// Every allocation increments a counter; allocation_count() reads it. Other files of the same
+// executable include "alloc_count.hpp" (the counter alone) instead.
 #pragma once
 
-#include <atomic>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
 
-namespace alloc_hook {
-inline std::atomic<long long> g_count{0};  // constant-initialised: usable before main()
-inline long long allocation_count() { return g_count.load(std::memory_order_relaxed); }
-inline void note() { g_count.fetch_add(1, std::memory_order_relaxed); }
-}  // namespace alloc_hook
+#include "alloc_count.hpp"  // the counter and allocations_during / allocations_per_call
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define ALLOC_HOOK_MALLOC 0
@@ -121,12 +117,3 @@ void operator delete(void* p, std::size_t, std::align_val_t) noexcept { ALLOC_HO
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { ALLOC_HOOK_RAW_FREE(p); }
 void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { ALLOC_HOOK_RAW_FREE(p); }
 void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { ALLOC_HOOK_RAW_FREE(p); }
-
-/// Allocations made while running `f` (call it once before, as warm-up, when it may grow
-/// buffers on first use).
-template <class F>
-long long allocations_during(F&& f) {
-  const long long before = alloc_hook::allocation_count();
-  f();
-  return alloc_hook::allocation_count() - before;
-}

@@ -131,3 +131,7 @@ class BruteForceKnn {
 };
 
 }  // namespace puppetry
+
+// --- compiled unit (packaging): extern templates when puppetry::compiled is linked ---
+#define PUPPETRY_EXTERN_KNN
+#include <puppetry/detail/compiled.hpp>

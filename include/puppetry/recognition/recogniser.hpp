@@ -741,3 +741,7 @@ class Recogniser {
 };
 
 }  // namespace puppetry
+
+// --- compiled unit (packaging): extern templates when puppetry::compiled is linked ---
+#define PUPPETRY_EXTERN_RECOGNISER
+#include <puppetry/detail/compiled.hpp>

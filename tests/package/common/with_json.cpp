@@ -1,8 +1,6 @@
 // Packaging test consumer: the puppetry::json component (nlohmann-json plus puppetry's io/ headers).
 #include <puppetry/core/skeleton.hpp>
-#if __has_include(<puppetry/io/labels_json.hpp>)
 #include <puppetry/io/labels_json.hpp>
-#endif
 
 #include <nlohmann/json.hpp>
 

@@ -140,3 +140,7 @@ class ExhaustiveSearch {
 };
 
 }  // namespace puppetry
+
+// --- compiled unit (packaging): extern templates when puppetry::compiled is linked ---
+#define PUPPETRY_EXTERN_EXHAUSTIVE_SEARCH
+#include <puppetry/detail/compiled.hpp>

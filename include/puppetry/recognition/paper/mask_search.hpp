@@ -252,3 +252,7 @@ class MaskSearch {
 };
 
 }  // namespace puppetry
+
+// --- compiled unit (packaging): extern templates when puppetry::compiled is linked ---
+#define PUPPETRY_EXTERN_MASK_SEARCH
+#include <puppetry/detail/compiled.hpp>

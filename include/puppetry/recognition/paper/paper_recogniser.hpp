@@ -124,3 +124,7 @@ class PaperRecogniser {
 };
 
 }  // namespace puppetry
+
+// --- compiled unit (packaging): extern templates when puppetry::compiled is linked ---
+#define PUPPETRY_EXTERN_PAPER_RECOGNISER
+#include <puppetry/detail/compiled.hpp>

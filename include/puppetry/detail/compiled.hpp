@@ -1,0 +1,58 @@
+// The types puppetry::compiled (src/instantiate.cpp) instantiates once, declared `extern
+// template` for translation units that link it (CMake defines PUPPETRY_COMPILED for them), so a
+// program that only drives a character does not instantiate the default recogniser, controller
+// and searches again. The list is stated once here; each heavy header includes this file at its
+// end with its own PUPPETRY_EXTERN_* switch (docs/building.md "The compiled unit").
+// No include guard on purpose: each including header expands only its own block.
+#if defined(PUPPETRY_COMPILED) && !defined(PUPPETRY_COMPILED_INSTANTIATING)
+
+#if defined(PUPPETRY_EXTERN_RECOGNISER) && !defined(PUPPETRY_EXTERN_RECOGNISER_DONE)
+#define PUPPETRY_EXTERN_RECOGNISER_DONE
+namespace puppetry {
+extern template class Recogniser<BruteForceSearch>;
+}  // namespace puppetry
+#endif
+
+#if defined(PUPPETRY_EXTERN_CONTROLLER) && !defined(PUPPETRY_EXTERN_CONTROLLER_DONE)
+#define PUPPETRY_EXTERN_CONTROLLER_DONE
+namespace puppetry {
+extern template class Controller<ScriptedRecogniser>;
+}  // namespace puppetry
+#endif
+
+#if defined(PUPPETRY_EXTERN_CONTROLLER) && defined(PUPPETRY_EXTERN_RECOGNISER) && !defined(PUPPETRY_EXTERN_CONTROLLER_RECOGNISER_DONE)
+#define PUPPETRY_EXTERN_CONTROLLER_RECOGNISER_DONE
+namespace puppetry {
+extern template class Controller<Recogniser<BruteForceSearch>>;
+}  // namespace puppetry
+#endif
+
+#if defined(PUPPETRY_EXTERN_EXHAUSTIVE_SEARCH) && !defined(PUPPETRY_EXTERN_EXHAUSTIVE_SEARCH_DONE)
+#define PUPPETRY_EXTERN_EXHAUSTIVE_SEARCH_DONE
+namespace puppetry {
+extern template class ExhaustiveSearch<float>;
+}  // namespace puppetry
+#endif
+
+#if defined(PUPPETRY_EXTERN_MASK_SEARCH) && !defined(PUPPETRY_EXTERN_MASK_SEARCH_DONE)
+#define PUPPETRY_EXTERN_MASK_SEARCH_DONE
+namespace puppetry {
+extern template class MaskSearch<float>;
+}  // namespace puppetry
+#endif
+
+#if defined(PUPPETRY_EXTERN_PAPER_RECOGNISER) && !defined(PUPPETRY_EXTERN_PAPER_RECOGNISER_DONE)
+#define PUPPETRY_EXTERN_PAPER_RECOGNISER_DONE
+namespace puppetry {
+extern template class PaperRecogniser<float>;
+}  // namespace puppetry
+#endif
+
+#if defined(PUPPETRY_EXTERN_KNN) && !defined(PUPPETRY_EXTERN_KNN_DONE)
+#define PUPPETRY_EXTERN_KNN_DONE
+namespace puppetry {
+extern template class BruteForceKnn<float>;
+}  // namespace puppetry
+#endif
+
+#endif  // PUPPETRY_COMPILED

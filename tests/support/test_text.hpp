@@ -1,0 +1,45 @@
+// Helpers shared by the test files: text edits of sample files, temporary files, rotation
+// comparison. One definition here, not a copy per file: each test executable is one unity
+// translation unit (tests/CMakeLists.txt, PUPPETRY_TEST_UNITY), so file-scope names must not repeat.
+#pragma once
+
+#include <catch2/catch.hpp>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace puppetry_test {
+
+inline constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// True when a and b are the same rotation (q and -q alike) within tol.
+inline bool same_rotation(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double tol = 1e-9) {
+  return std::abs(std::abs(a.normalized().dot(b.normalized())) - 1.0) < tol;
+}
+
+/// s with the first occurrence of `from` replaced by `to`; fails the test when `from` is absent.
+inline std::string replace_once(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  if (p == std::string::npos) FAIL("test table: '" << from << "' not found");
+  return s.replace(p, from.size(), to);
+}
+
+/// <temp>/puppetry_test_inputs/<name> (the folder created).
+inline std::filesystem::path temp_file(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "puppetry_test_inputs";
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+/// Writes `text` (binary, as given) to temp_file(name) and returns its path.
+inline std::string write_text(const std::string& name, const std::string& text) {
+  const auto p = temp_file(name);
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
+}  // namespace puppetry_test
