@@ -49,3 +49,7 @@
 #include <puppetry/control/object_behaviour.hpp>
 #include <puppetry/control/retarget.hpp>
 #include <puppetry/control/two_bone_ik.hpp>
+
+// version and the extension points (traits + static_asserts on the shipped types)
+#include <puppetry/concepts.hpp>
+#include <puppetry/version.hpp>

@@ -20,7 +20,10 @@ if(MODE STREQUAL "installed")
        -DPUPPETRY_BUILD_BENCHMARKS=OFF -DPUPPETRY_INSTALL=ON)
   step("build puppetry" ${CMAKE_COMMAND} --build ${WORK}/puppetry-build)
   step("install puppetry" ${CMAKE_COMMAND} --install ${WORK}/puppetry-build)
-  foreach(f include/puppetry/core/skeleton.hpp include/puppetry/puppetry.hpp)
+  foreach(f include/puppetry/core/skeleton.hpp include/puppetry/puppetry.hpp include/puppetry/version.hpp
+            include/puppetry/concepts.hpp include/puppetry_formats/adapters/asf/asf.hpp
+            include/puppetry_formats/adapters/bvh/bvh.hpp include/puppetry_formats/adapters/recording/recording.hpp
+            include/puppetry_formats/adapters/common/text.hpp)
     if(NOT EXISTS ${prefix}/${f})
       message(FATAL_ERROR "install did not write ${prefix}/${f}")
     endif()
@@ -32,6 +35,7 @@ if(MODE STREQUAL "installed")
   # The consumer must find the installed package, not the source tree or a build tree.
   step("configure consumer" ${CMAKE_COMMAND} -S ${CONSUMER} -B ${WORK}/consumer-build ${gen}
        -DCMAKE_PREFIX_PATH=${prefix} -DEXPECTED_PREFIX=${prefix} -DCOMMON=${COMMON}
+       -DDEMO_DATA=${PUPPETRY_SOURCE}/data/demo
        -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
   message("${step_output}")
 else()
@@ -45,7 +49,11 @@ message("${step_output}")
 if(NOT step_output MATCHES "consumer core: ok")
   message(FATAL_ERROR "the core consumer program did not report success")
 endif()
-if(MODE STREQUAL "installed" AND NOT step_output MATCHES "consumer json: ok")
-  message(FATAL_ERROR "the json consumer program did not report success")
+if(MODE STREQUAL "installed")
+  foreach(prog json formats compiled)
+    if(NOT step_output MATCHES "consumer ${prog}: ok")
+      message(FATAL_ERROR "the ${prog} consumer program did not report success")
+    endif()
+  endforeach()
 endif()
 file(REMOVE_RECURSE ${WORK})

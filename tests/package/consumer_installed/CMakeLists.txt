@@ -2,8 +2,8 @@
 cmake_minimum_required(VERSION 3.16)
 project(puppetry_consumer_installed LANGUAGES CXX)
 
-find_package(puppetry 0.1 CONFIG REQUIRED COMPONENTS json)
-foreach(t puppetry::puppetry puppetry::json)
+find_package(puppetry 0.1 CONFIG REQUIRED COMPONENTS json formats compiled)
+foreach(t puppetry::puppetry puppetry::json puppetry::formats puppetry::compiled)
   if(NOT TARGET ${t})
     message(FATAL_ERROR "find_package(puppetry) did not define ${t}")
   endif()
@@ -25,10 +25,18 @@ find_package(puppetry CONFIG QUIET COMPONENTS flann)
 if(puppetry_FOUND AND NOT TARGET puppetry::flann)
   message(FATAL_ERROR "find_package(puppetry COMPONENTS flann) succeeded without puppetry::flann")
 endif()
-find_package(puppetry CONFIG REQUIRED COMPONENTS json)  # restore puppetry_FOUND
+find_package(puppetry CONFIG REQUIRED COMPONENTS json formats compiled)  # restore puppetry_FOUND
 
 add_executable(core_only ${COMMON}/core_only.cpp)
 target_link_libraries(core_only PRIVATE puppetry::puppetry)
 add_executable(with_json ${COMMON}/with_json.cpp)
 target_link_libraries(with_json PRIVATE puppetry::json)
-add_custom_target(run_consumer COMMAND core_only COMMAND with_json DEPENDS core_only with_json)
+# COMPONENTS formats: the ASF/AMC, BVH and recording readers, included as <adapters/...>.
+add_executable(formats ${COMMON}/formats.cpp)
+target_link_libraries(formats PRIVATE puppetry::formats)
+target_compile_definitions(formats PRIVATE "DEMO_DATA=\"${DEMO_DATA}\"")
+# COMPONENTS compiled: the static library with the default types instantiated once.
+add_executable(drive_compiled ${COMMON}/drive_compiled.cpp)
+target_link_libraries(drive_compiled PRIVATE puppetry::compiled)
+add_custom_target(run_consumer COMMAND core_only COMMAND with_json COMMAND formats COMMAND drive_compiled
+                  DEPENDS core_only with_json formats drive_compiled)
