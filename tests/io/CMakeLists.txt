@@ -4,7 +4,9 @@ puppetry_add_test(NAME test_io SOURCES
   test_asf.cpp test_bvh.cpp test_clip_index.cpp test_malformed.cpp test_real_data.cpp
   test_blender.cpp)
 
-# Each adapter header compiles on its own (one TU per header, an OBJECT library).
+# Each adapter header compiles on its own (one TU per header, an OBJECT library). Not in the
+# sanitizer trees: these TUs run nothing (tests/headers does the same).
+if(NOT PUPPETRY_SANITIZE AND NOT PUPPETRY_TSAN)
 set(_io_adapter_headers common/text.hpp asf/asf.hpp asf/clip_index.hpp bvh/bvh.hpp)
 set(_io_header_tus)
 foreach(_h ${_io_adapter_headers})
@@ -27,6 +29,7 @@ if(NOT MSVC)
   target_compile_options(test_io_adapter_headers PRIVATE -Wall -Wextra)
 endif()
 add_dependencies(test_io test_io_adapter_headers)
+endif()
 
 # puppetry-inspect, run through ctest: good input (exit 0, expected lines) and bad input (exit 1,
 # the error with file:line), never a crash.

@@ -21,10 +21,13 @@ set(_common -DSOURCE=${PUPPETRY_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER} -DJOBS=2
 # test_io, test_inputs: every file format and dataset reader, the malformed-input tables and the
 # truncation/mutation sweep) for quicker local runs.
 # The full tree builds only `puppetry-tests` (the test executables and the tools ctest runs; no
-# other examples, no tests/headers compile checks: 59 of the 99 compilations of a full build),
-# at -O1 with line tables only (-g1: file:line in reports, less to compile than -g).
-# (A unity build would cut it further but the test sources are not unity-clean yet: anonymous
-# helpers such as write_text repeat across files of one executable.)
+# other examples, no tests/headers or adapter-header compile checks), at -O1 with line tables
+# only (-g1: file:line in reports, less to compile than -g). Each test executable is one unity
+# translation unit (PUPPETRY_TEST_UNITY, tests/CMakeLists.txt) and links puppetry::compiled (the
+# default types instantiated once), which is what brings the tree's compile time down
+# (docs/building.md). -O0 compiled tests/controller/test_composer.cpp in 32 s CPU against 54 s at
+# -O1 -g1, but the tree stays at -O1: Eigen depends on inlining, and the suite's run time under
+# ASan at -O0 has not been measured.
 option(PUPPETRY_TEST_SANITIZERS_FULL "ASan+UBSan tree runs the whole suite, not only the parser/input suites" ON)
 if(PUPPETRY_TEST_SANITIZERS_FULL)
   set(_asan_targets "-DTARGETS=puppetry-tests")

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Compile-time measurement (issue 13 item 4; a script, not a test). Times, with the build's own
+# compiler and Release flags (-O3 -DNDEBUG -std=c++17):
+#   (a) a TU that only drives a character (tests/package/common/drive_character.cpp, or the TU
+#       given as $2) compiled as a program linking puppetry::compiled sees it: PUPPETRY_COMPILED
+#       defined, so the default types are `extern template` — target <= 3 s;
+#       and the same TU without the compiled unit (everything instantiated), for comparison;
+#   (b) the compiled unit itself (every src/*.cpp, i.e. puppetry::compiled) — target <= 15 s.
+# Prints wall and CPU (user+sys) seconds and the load average before and after: on a shared
+# machine the CPU time is the comparable figure. Usage: scripts/compile-times.sh [build-dir] [tu.cpp]
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+BUILD="${1:-$ROOT/build}"
+TU="${2:-$ROOT/tests/package/common/drive_character.cpp}"
+CXX="${CXX:-c++}"
+FLAGS=(-std=c++17 -O3 -DNDEBUG -I"$ROOT/include" -I"$ROOT/examples" -isystem /usr/include/eigen3)
+OUT="$(mktemp -d)"
+trap 'rm -rf "$OUT"' EXIT
+
+measure() {  # label, then the compiler arguments
+  local label="$1"; shift
+  local t0 t1 c
+  t0=$(date +%s.%N)
+  /usr/bin/time -f "%U %S %M" -o "$OUT/time" "$CXX" "${FLAGS[@]}" "$@"
+  t1=$(date +%s.%N)
+  read -r u s m < "$OUT/time"
+  printf '%-58s wall %6.1f s  cpu %6.1f s  max RSS %5d MB\n' "$label" "$(echo "$t1 - $t0" | bc)" \
+    "$(echo "$u + $s" | bc)" "$((m / 1024))"
+}
+
+echo "compiler: $("$CXX" --version | head -1); $(nproc) cores"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+measure "(a) drive a character, linking puppetry::compiled" -DPUPPETRY_COMPILED=1 -c "$TU" -o "$OUT/a.o"
+measure "    same TU without the compiled unit" -c "$TU" -o "$OUT/a0.o"
+for src in "$ROOT"/src/*.cpp; do
+  measure "(b) compiled unit: src/$(basename "$src")" -c "$src" -o "$OUT/$(basename "$src").o"
+done
+echo "load average after:  $(cut -d' ' -f1-3 /proc/loadavg)"
