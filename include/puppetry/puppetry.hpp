@@ -53,6 +53,10 @@
 #include <puppetry/control/retarget.hpp>
 #include <puppetry/control/two_bone_ik.hpp>
 
+// version and the extension points (traits + static_asserts on the shipped types)
+#include <puppetry/concepts.hpp>
+#include <puppetry/version.hpp>
+
 // build: the offline builder (clips + performer takes + config -> the model a character runs on)
 #include <puppetry/build/build_puppet.hpp>
 #include <puppetry/build/performer_take.hpp>
