@@ -42,7 +42,9 @@ const char* kUsage =
     "  --max-folds N        evaluate an even spread of N folds only\n"
     "  default recogniser levers: --k N --pca N --root-weight W --parts P --balance B --percentile Q\n"
     "    --slack S --dm-parts N --part-candidates N --per-dim-scale --calibrate subject|clip|window\n"
-    "    part rule: --part-subwindows N [5] --part-pool N [32] (--percentile [0.75]) --robust-vote;\n"
+    "    part rule: --part-subwindows N [5] --part-pool N [32] (--percentile [0.75]);\n"
+    "    vote: --hypotheses default|none [default: the part-hypothesis table] --vote-pool N [16] --part-penalty B [1] --switch-margin X [0]\n"
+    "      --hypothesis-table M,M,... (part masks, bit 0 head .. 5 right leg; first 0)\n"
     "    --whole-window-parts: the first release's rule (1, 0, 0.90), as on the performer path\n"
     "  --stream             stream every clip through Recogniser::push + IntentionFilter (subject held out)\n"
     "  --no-filter          with --stream: IntentionFilter off\n"
@@ -225,9 +227,21 @@ int main(int argc, char** argv) {
       else if (o == "--part-candidates") opt.config.part_candidates = parse_int(o, val());
       else if (o == "--part-pool") { opt.config.part_pool = parse_int(o, val()); part_rule_set = true; }
       else if (o == "--part-subwindows") { opt.config.part_subwindows = parse_int(o, val()); part_rule_set = true; }
-      else if (o == "--robust-vote") opt.config.robust_vote = true;
+      else if (o == "--hypotheses") {
+        const std::string h = val();
+        if (h == "none") opt.config.hypotheses = {0u};
+        else if (h == "default") opt.config.hypotheses = RecogniserConfig::default_hypotheses();
+        else usage_error("--hypotheses: default or none");
+      } else if (o == "--vote-pool") opt.config.vote_pool = parse_int(o, val());
+      else if (o == "--part-penalty") opt.config.part_penalty = parse_double(o, val());
+      else if (o == "--switch-margin") opt.config.switch_margin = parse_double(o, val());
+      else if (o == "--hypothesis-table") {  // comma-separated part masks (bits: head torso larm rarm lleg rleg)
+        opt.config.hypotheses.clear();
+        std::stringstream ss(val());
+        std::string t;
+        while (std::getline(ss, t, ',')) opt.config.hypotheses.push_back(static_cast<BodyPartMask>(parse_int(o, t)));
+      }
       else if (o == "--whole-window-parts") { opt.config.whole_window_parts(); part_rule_set = true; }
-      else if (o == "--no-robust-vote") opt.config.robust_vote = false;
       else if (o == "--per-dim-scale") opt.config.per_block_scale = false;
       else if (o == "--calibrate") {
         const std::string c = val();
@@ -344,8 +358,14 @@ int main(int argc, char** argv) {
       nlohmann::json arr = nlohmann::json::object();
       if (!json) std::printf("hybrid windows (one body part replaced by another motion family's, trained without both clips), window %.0f ms\n%-10s %6s %10s %10s %6s %6s %10s %14s %9s %17s\n",
                              opt.config.window_ms, "part", "n", "HC+part", "only part", "DM", "MC", "host motion", "HC+part|host", "distinct", "HC+part|distinct");
+      long limb_n = 0, limb_hc = 0, limb_hc_host = 0;
       for (int p = 0; p < kBodyPartCount; ++p) {
         const auto h = eval::evaluate_hybrid(data, opt.config, p, hybrid);
+        if (opt.config.hc_parts & (1u << p)) {
+          limb_n += h.windows;
+          limb_hc += h.hc_with_part;
+          limb_hc_host += h.host_hc_with_part;
+        }
         const double n = h.windows ? double(h.windows) : 1.0;
         if (json) arr[body_part_name(p)] = {{"windows", h.windows}, {"hc_with_part", h.hc_with_part / n}, {"only_part", h.exactly_part / n},
                                             {"dm", h.dm / n}, {"mc", h.mc / n}, {"host_motion", h.host_motion / n},
@@ -354,6 +374,11 @@ int main(int argc, char** argv) {
                          pct(h.exactly_part / n).c_str(), pct(h.dm / n).c_str(), pct(h.mc / n).c_str(), pct(h.host_motion / n).c_str(),
                          pct(double(h.host_hc_with_part) / std::max(1L, h.host_motion)).c_str(), h.distinct, pct(h.distinct_hc_share()).c_str());
       }
+      // the issue-12 figures: over the parts HC may hand to the performer
+      const double ln = limb_n ? double(limb_n) : 1.0;
+      if (json) arr["hc_parts"] = {{"windows", limb_n}, {"hc_with_part", limb_hc / ln}, {"host_given_hc_with_part", double(limb_hc_host) / std::max(1L, limb_hc)}};
+      else std::printf("hc parts %8ld %10s   host motion among HC+part: %s\n", limb_n, pct(limb_hc / ln).c_str(),
+                       pct(double(limb_hc_host) / std::max(1L, limb_hc)).c_str());
       if (json) std::cout << arr.dump(2) << "\n";
       return 0;
     }

@@ -175,8 +175,9 @@ TEST_CASE("Recogniser: NaN and untracked joints never give NaN or a crash", "[ev
   CHECK(walk > 30);
   // recognise() on a NaN feature vector: DM
   std::vector<double> raw(static_cast<std::size_t>(model->features.dims()), nan);
+  std::vector<double> praw(static_cast<std::size_t>(model->part_features.dims()), 0.0);
   Intention out;
-  rec.recognise(raw.data(), out);
+  rec.recognise(raw.data(), praw.data(), out);
   CHECK(out.mode == Mode::DM);
 }
 
@@ -197,8 +198,8 @@ TEST_CASE("Recogniser: push() equals recognise() on the window's features, searc
     Intention b;
     offline.recognise(raw.data(), praw.data(), b);
     Intention c;
-    offline.recognise(raw.data(), c);  // without the part features: DM (documented)
-    CHECK(c.mode == Mode::DM);
+    // without the part features the model needs: a clear error, not a silent DM
+    CHECK_THROWS_WITH(offline.recognise(raw.data(), nullptr, c), Catch::Contains("part features"));
     CHECK(a.mode == b.mode);
     CHECK(a.motion == b.motion);
     CHECK(a.user_parts == b.user_parts);

@@ -27,7 +27,9 @@ namespace puppetry {
 /// Parameters of the default recogniser. Defaults are the measured best on the CMU clips
 /// (docs/readme/35-reproducing-the-paper.md says how each was measured).
 struct RecogniserConfig {
-  double window_ms = 512.0;    ///< window length (the lever that mattered most)
+  /// Window length (the lever that mattered most). The one source of it: train_recogniser
+  /// requires the database's windows to be FeatureWindow::frames_for(window_ms, db.rate) frames.
+  double window_ms = 512.0;
   int parts = 1;               ///< HeadingFeatures sub-windows
   double root_weight = 10.0;   ///< weight of the yaw-rate and vertical-velocity blocks
   double vspeed_weight = 10.0; ///< weight of the vertical-speed block (mean |v_y| of the root)
@@ -72,11 +74,38 @@ struct RecogniserConfig {
   /// velocities and speeds in n consecutive sub-windows, standardised like the search features,
   /// no PCA), so a limb's phase within the window counts; the motion search keeps `parts`.
   int part_subwindows = 5;
-  /// Motion vote robust to one performer-driven limb: when a limb of `hc_parts` is out of its
-  /// threshold, the motion is voted again by the k nearest windows over the dimensions without
-  /// that limb (RecogniserModel::Y_without), and that motion is kept when it leaves no more parts
-  /// out of threshold than the first vote.
-  bool robust_vote = false;
+  /// Part-hypothesis vote (issue 12, after the paper's powerset of body parts, Sect. 4.3): each
+  /// entry is a hypothesis "these body parts are the performer's". Hypothesis 0 must be the empty
+  /// set: its motion is the whole-body k-NN vote. For every other hypothesis H the motion is
+  /// voted by the k nearest windows over the dimensions of the parts *not* in H (among each
+  /// motion's `vote_pool` nearest windows); every proposed motion is then explained part by part
+  /// (the part rule above) and the one leaving the fewest parts beyond their thresholds wins
+  /// (ties: the earlier hypothesis of the table). DM when every proposed motion has
+  /// `dm_out_parts` parts beyond their DM thresholds. {0} alone = the whole-body vote only.
+  std::vector<BodyPartMask> hypotheses = default_hypotheses();
+  /// Per motion, the nearest windows (whole-body search features) the hypotheses vote among.
+  int vote_pool = 16;
+  /// Cost of a performer part when the proposed motions are compared (a clip-driven part costs
+  /// its distance in units of its HC threshold, <= 1). >= kBodyPartCount: fewest parts out first.
+  double part_penalty = 1.0;
+  /// A motion proposed by a hypothesis replaces the whole-body vote's only when its cost is lower
+  /// by more than this.
+  double switch_margin = 0.0;
+
+  /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
+  /// both arms with the head.
+  static std::vector<BodyPartMask> default_hypotheses() {
+    auto b = [](int p) { return BodyPartMask(1u << p); };
+    return {0u,
+            b(kBodyLeftArm),
+            b(kBodyRightArm),
+            b(kBodyLeftLeg),
+            b(kBodyRightLeg),
+            BodyPartMask(b(kBodyLeftArm) | b(kBodyRightArm)),
+            BodyPartMask(b(kBodyLeftArm) | b(kBodyHead)),
+            BodyPartMask(b(kBodyRightArm) | b(kBodyHead)),
+            BodyPartMask(b(kBodyLeftArm) | b(kBodyRightArm) | b(kBodyHead))};
+  }
 
   /// The part rule of the first release (parts compared over the search features with the
   /// motion's nearest whole windows, HC at the 90th percentile): the measured best where the
@@ -103,6 +132,13 @@ struct RecogniserConfig {
     if (!(travel_weight >= 0) || !std::isfinite(travel_weight)) throw Error("RecogniserConfig: travel_weight must be >= 0");
     if (part_pool < 0 || part_pool > 256) throw Error("RecogniserConfig: part_pool must be in 0..256");
     if (part_subwindows < 1 || part_subwindows > 8) throw Error("RecogniserConfig: part_subwindows must be in 1..8");
+    if (hypotheses.empty() || hypotheses.front() != 0u) throw Error("RecogniserConfig: hypotheses must start with the empty set (the whole-body vote)");
+    if (hypotheses.size() > 64) throw Error("RecogniserConfig: at most 64 hypotheses");
+    for (BodyPartMask h : hypotheses)
+      if ((h & ~kAllBodyParts) != 0u || h == kAllBodyParts) throw Error("RecogniserConfig: a hypothesis must leave at least one body part to the motion");
+    if (vote_pool < 1 || vote_pool > 256) throw Error("RecogniserConfig: vote_pool must be in 1..256");
+    if (!(part_penalty >= 0) || !std::isfinite(part_penalty)) throw Error("RecogniserConfig: part_penalty must be >= 0");
+    if (!(switch_margin >= 0) || !std::isfinite(switch_margin)) throw Error("RecogniserConfig: switch_margin must be >= 0");
   }
 };
 
@@ -127,10 +163,12 @@ struct RecogniserModel {
   Eigen::MatrixXd local;                    ///< kBodyPartCount x n: each window's local part scale (local_scale)
   std::vector<std::vector<int>> part_dims;  ///< per body part, its dims in Z (in Zp's rows with separate part features)
   std::vector<std::string> clip_names;
-  /// robust_vote: per body part p, the training windows projected with p's dims zeroed
-  /// (out_dims x n), and their squared norms.
-  std::vector<Eigen::MatrixXf> Y_without;
-  std::vector<Eigen::VectorXf> ynorm_without;
+  /// The hypothesis vote's per-part distances are taken over the search features: Zv holds Z's
+  /// rows permuted so that each body part's dims are contiguous (part p: rows
+  /// [zv_begin[p], zv_begin[p + 1])), and zv_perm[r] is the dim of Z in row r.
+  Eigen::MatrixXf Zv;
+  std::vector<int> zv_perm;
+  std::array<int, kBodyPartCount + 1> zv_begin{};
   /// part_subwindows > 1: the features the body parts are compared over, their standardisation
   /// and the standardised training windows (dims x n). Else empty: parts use Z.
   /// Zp's rows are the standardised part features permuted so that each body part's dims are
@@ -155,6 +193,9 @@ struct RecogniserModel {
   const float* part_z(int i) const { return separate_part_features() ? Zp.col(i).data() : Z.col(i).data(); }
   /// Candidates the per-part distances are taken over: the motion's `pool_size()` nearest windows.
   int pool_size() const { return std::max(config.part_candidates, config.part_pool); }
+  /// Per motion, the nearest windows the runtime keeps: the part rule's pool, the hypotheses'
+  /// vote pool and at least k (so that the whole-body k-NN is the merge of the motions' pools).
+  int motion_pool() const { return std::max({pool_size(), config.vote_pool, config.k}); }
 
   /// Per-part distances of standardised z to the candidate columns cand[0..n) (ascending
   /// whole-window distance) by the configured rule into out[kBodyPartCount]: with part_pool = 0
@@ -284,6 +325,12 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
   if (db.features.parts != cfg.parts)
     throw Error("train_recogniser: database features have " + std::to_string(db.features.parts) +
                 " parts, config " + std::to_string(cfg.parts));
+  // config.window_ms is the one source of the window length: the database's windows must be it
+  const int W = FeatureWindow::frames_for(cfg.window_ms, db.rate);
+  if (db.window_frames != W)
+    throw Error("train_recogniser: the database's windows have " + std::to_string(db.window_frames) + " frames, RecogniserConfig::window_ms " +
+                std::to_string(cfg.window_ms) + " at " + std::to_string(db.rate) + " Hz gives " + std::to_string(W) +
+                " (db.build_windows(FeatureWindow::frames_for(cfg.window_ms, db.rate)))");
   RecogniserModel M;
   M.config = cfg;
   M.motions = db.motions;
@@ -446,20 +493,15 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
         M.dm_threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.dm_percentile);
       }
   }
-  if (cfg.robust_vote) {
-    M.Y_without.assign(kBodyPartCount, Eigen::MatrixXf(M.space.out_dims, n));
-    M.ynorm_without.assign(kBodyPartCount, Eigen::VectorXf(n));
-    std::vector<float> zc(static_cast<std::size_t>(D));
-    for (int p = 0; p < kBodyPartCount; ++p) {
-      for (int i = 0; i < n; ++i) {
-        std::copy(M.Z.col(i).data(), M.Z.col(i).data() + D, zc.begin());
-        for (int d = 0; d < D; ++d)
-          if (db.features.part_of(d) == p) zc[static_cast<std::size_t>(d)] = 0.0f;
-        M.space.project(zc.data(), M.Y_without[static_cast<std::size_t>(p)].col(i).data());
-      }
-      M.ynorm_without[static_cast<std::size_t>(p)] = M.Y_without[static_cast<std::size_t>(p)].colwise().squaredNorm().transpose();
-    }
-  }
+  // the search features with each body part's dims contiguous (the hypothesis vote)
+  M.zv_perm.resize(static_cast<std::size_t>(D));
+  std::iota(M.zv_perm.begin(), M.zv_perm.end(), 0);
+  std::stable_sort(M.zv_perm.begin(), M.zv_perm.end(), [&](int a, int b) { return db.features.part_of(a) < db.features.part_of(b); });
+  M.zv_begin.fill(0);
+  for (int d = 0; d < D; ++d) ++M.zv_begin[static_cast<std::size_t>(db.features.part_of(d)) + 1];
+  for (int p = 0; p < kBodyPartCount; ++p) M.zv_begin[static_cast<std::size_t>(p) + 1] += M.zv_begin[static_cast<std::size_t>(p)];
+  M.Zv.resize(D, n);
+  for (int r = 0; r < D; ++r) M.Zv.row(r) = M.Z.row(M.zv_perm[static_cast<std::size_t>(r)]);
   // Motions without calibration samples borrow the loosest threshold of the others.
   for (int p = 0; p < kBodyPartCount; ++p) {
     double loosest = 0;
@@ -493,12 +535,17 @@ class Recogniser {
     idx_.resize(static_cast<std::size_t>(cap));
     dst_.resize(static_cast<std::size_t>(cap));
     scratch_.resize(static_cast<std::size_t>(cap * (kBodyPartCount + 2)));
-    zw_.resize(D);
     rawp_.resize(static_cast<std::size_t>(model_->separate_part_features() ? model_->part_space.in_dims : 0));
     zp_.resize(rawp_.size());
     zp_tmp_.resize(rawp_.size());
-    yw_.resize(model_->space.out_dims);
-    kdist_.resize(model_->size());
+    const int I = model_->motion_count(), P = model_->motion_pool();
+    pool_i_.resize(static_cast<std::size_t>(I * P));
+    pool_d_.resize(static_cast<std::size_t>(I * P));
+    pool_n_.resize(static_cast<std::size_t>(I));
+    slot_i_.resize(static_cast<std::size_t>(I * model_->config.vote_pool));
+    slot_pd_.resize(static_cast<std::size_t>(I * model_->config.vote_pool * kBodyPartCount));
+    zv_.resize(static_cast<std::size_t>(D));
+    hyp_motion_.resize(model_->config.hypotheses.size());
     votes_.resize(static_cast<std::size_t>(model_->motion_count()));
     last_good_.fill(Eigen::Vector3d::Zero());
     ever_good_.fill(false);
@@ -551,77 +598,100 @@ class Recogniser {
     return intention_;
   }
 
-  /// Recognises one window's raw feature vector (HeadingFeatures layout). No allocation. With
-  /// separate part features (config.part_subwindows > 1) use the overload that takes them;
-  /// here the intention is then DM (the parts have nothing to be compared over).
-  void recognise(const double* raw, Intention& out) { recognise(raw, nullptr, out); }
-
-  /// Same, with the window's part features (model().part_features layout; ignored, and may be
-  /// null, when the model compares parts over the search features). No allocation.
+  /// Recognises one window from its raw search features (model().features layout) and its part
+  /// features (model().part_features layout; may be null only when the model compares parts over
+  /// the search features, i.e. !model().separate_part_features(): else puppetry::Error). No
+  /// allocation. push() computes both from the window.
   void recognise(const double* raw, const double* part_raw, Intention& out) {
     const RecogniserModel& M = *model_;
     out = Intention{};
+    if (M.separate_part_features() && !part_raw)
+      throw Error("Recogniser::recognise: the model compares body parts over their own features (part_subwindows " +
+                  std::to_string(M.config.part_subwindows) + "): pass the window's part features");
     for (int d = 0; d < M.space.in_dims; ++d)
       if (!std::isfinite(raw[d])) return;  // DM: nothing can be matched
     if (M.separate_part_features()) {
-      if (!part_raw) return;
       for (int d = 0; d < M.part_space.in_dims; ++d)
         if (!std::isfinite(part_raw[d])) return;
       M.standardise_parts(part_raw, zp_tmp_.data(), zp_.data());
     }
     M.space.standardise(raw, z_.data());
     M.space.project(z_.data(), y_.data());
+    const int I = M.motion_count();
+    const int P = M.motion_pool();
     const int k = std::min(M.config.k, 64);
-    const int found = search_.knn(y_.data(), k, 0, M.size(), idx_.data(), dst_.data());
+    // each motion's P nearest windows (whole-body search features): one pass over the database
+    for (int c = 0; c < I; ++c)
+      pool_n_[static_cast<std::size_t>(c)] =
+          M.class_end[c] > M.class_begin[c]
+              ? search_.knn(y_.data(), P, M.class_begin[c], M.class_end[c], pool_i_.data() + c * P, pool_d_.data() + c * P)
+              : 0;
+    // hypothesis 0: the whole-body k-NN vote = the k nearest of the motions' pools
+    int found = 0;
+    for (int c = 0; c < I; ++c)
+      for (int a = 0; a < std::min(k, pool_n_[static_cast<std::size_t>(c)]); ++a)
+        insert_nearest(pool_d_[static_cast<std::size_t>(c * P + a)], pool_i_[static_cast<std::size_t>(c * P + a)], k, found);
     if (found == 0) return;
-    int motion = vote(found);
-    // per-part distances to the motion's nearest windows
-    int kc = parts_for(motion);
-    if (kc == 0) return;
-    BodyPartMask out_parts = 0;
-    int out_count = 0;
-    classify_parts(motion, kc, out_parts, out_count);
-    if (M.config.robust_vote && !M.Y_without.empty()) {
-      // the limb furthest out of threshold, if any: vote again without it
-      int worst = -1;
-      double worst_ratio = 1.0;
-      for (int p = 0; p < kBodyPartCount; ++p)
-        if ((M.config.hc_parts & (1u << p)) && part_distance_[p] > worst_ratio * M.threshold(motion, p)) {
-          worst = p;
-          worst_ratio = part_distance_[p] / M.threshold(motion, p);
-        }
-      if (worst >= 0) {
-        const auto& Yw = M.Y_without[static_cast<std::size_t>(worst)];
-        std::copy(z_.begin(), z_.end(), zw_.begin());
-        for (int d = 0; d < M.space.in_dims; ++d)
-          if (M.features.part_of(d) == worst) zw_[static_cast<std::size_t>(d)] = 0.0f;
-        M.space.project(zw_.data(), yw_.data());
-        const int f2 = detail_knn(Yw, M.ynorm_without[static_cast<std::size_t>(worst)], yw_.data(), k, 0, M.size());
-        const int m2 = vote(f2);
-        if (m2 != motion) {
-          double saved[kBodyPartCount];
-          std::copy(part_distance_, part_distance_ + kBodyPartCount, saved);
-          const int kc2 = parts_for(m2);
-          BodyPartMask out2 = 0;
-          int count2 = 0;
-          if (kc2 > 0) classify_parts(m2, kc2, out2, count2);
-          if (kc2 > 0 && parts_in(out2) <= parts_in(out_parts)) {
-            motion = m2;
-            out_parts = out2;
-            out_count = count2;
-            kc = kc2;
-          } else {
-            std::copy(saved, saved + kBodyPartCount, part_distance_);
-            kc = parts_for(motion);  // restores idx_ / dst_ of the first vote's candidates
+    const int H = static_cast<int>(M.config.hypotheses.size());
+    hyp_motion_[0] = vote(found);
+    if (H > 1) {
+      // per-part distances over the search features to each motion's vote_pool nearest windows
+      const int V = M.config.vote_pool;
+      int slots = 0;
+      Eigen::Map<const Eigen::VectorXf> zv(zv_.data(), M.space.in_dims);
+      for (int r = 0; r < M.space.in_dims; ++r) zv_[static_cast<std::size_t>(r)] = z_[static_cast<std::size_t>(M.zv_perm[static_cast<std::size_t>(r)])];
+      for (int c = 0; c < I; ++c)
+        for (int a = 0; a < std::min(V, pool_n_[static_cast<std::size_t>(c)]); ++a, ++slots) {
+          const int i = pool_i_[static_cast<std::size_t>(c * P + a)];
+          slot_i_[static_cast<std::size_t>(slots)] = i;
+          const float* col = M.Zv.col(i).data();
+          for (int p = 0; p < kBodyPartCount; ++p) {
+            const int b = M.zv_begin[static_cast<std::size_t>(p)], len = M.zv_begin[static_cast<std::size_t>(p) + 1] - b;
+            slot_pd_[static_cast<std::size_t>(slots * kBodyPartCount + p)] =
+                len > 0 ? (zv.segment(b, len) - Eigen::Map<const Eigen::VectorXf>(col + b, len)).squaredNorm() : 0.0f;
           }
         }
+      for (int h = 1; h < H; ++h) {
+        const BodyPartMask hm = M.config.hypotheses[static_cast<std::size_t>(h)];
+        int f = 0;
+        for (int s = 0; s < slots; ++s) {
+          float t = 0;
+          for (int p = 0; p < kBodyPartCount; ++p)
+            if (!(hm & (1u << p))) t += slot_pd_[static_cast<std::size_t>(s * kBodyPartCount + p)];
+          insert_nearest(t, slot_i_[static_cast<std::size_t>(s)], k, f);
+        }
+        hyp_motion_[static_cast<std::size_t>(h)] = f > 0 ? vote(f) : hyp_motion_[0];
       }
     }
-    out.motion = motion;
-    out.clip = M.clip[idx_[0]];
-    out.clip_time = M.time[idx_[0]];
-    out.distance = std::sqrt(static_cast<double>(dst_[0]));
-    if (out_count >= M.config.dm_out_parts) {
+    // explain each proposed motion part by part: cost = sum over the parts of d_p / threshold_p,
+    // a part beyond its threshold costing part_penalty instead (it is the performer's); the
+    // lowest cost wins (ties: table order)
+    int best = -1;
+    double best_cost = std::numeric_limits<double>::infinity();
+    BodyPartMask best_parts = 0;
+    for (int h = 0; h < H; ++h) {
+      const int m = hyp_motion_[static_cast<std::size_t>(h)];
+      bool seen = false;
+      for (int g = 0; g < h; ++g) seen = seen || hyp_motion_[static_cast<std::size_t>(g)] == m;
+      if (seen) continue;
+      const int kc = std::min(M.pool_size(), pool_n_[static_cast<std::size_t>(m)]);
+      if (kc == 0) continue;
+      BodyPartMask parts = 0;
+      int dm_count = 0;
+      classify_parts(m, pool_i_.data() + m * P, kc, parts, dm_count);
+      if (dm_count >= M.config.dm_out_parts) continue;
+      double cost = 0;
+      for (int p = 0; p < kBodyPartCount; ++p)
+        cost += (parts & (1u << p)) ? M.config.part_penalty : part_distance_[p] / std::max(1e-30, M.threshold(m, p));
+      if (h > 0 && best >= 0) cost += M.config.switch_margin;  // the whole-body vote's motion is the prior
+      if (cost < best_cost) {
+        best = m;
+        best_cost = cost;
+        best_parts = parts;
+        std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
+      }
+    }
+    if (best < 0) {
       out.mode = Mode::DM;
       out.motion = -1;
       out.user_parts = kAllBodyParts;
@@ -630,7 +700,14 @@ class Recogniser {
       out.combination = 0;
       return;
     }
-    out_parts &= M.config.hc_parts;
+    std::copy(best_distance_, best_distance_ + kBodyPartCount, part_distance_);
+    const int motion = best;
+    const int nearest = pool_i_[static_cast<std::size_t>(motion * P)];
+    out.motion = motion;
+    out.clip = M.clip[nearest];
+    out.clip_time = M.time[nearest];
+    out.distance = std::sqrt(static_cast<double>(pool_d_[static_cast<std::size_t>(motion * P)]));
+    BodyPartMask out_parts = best_parts & M.config.hc_parts;
     JointMask gu = 0;
     for (int p = 0; p < kBodyPartCount; ++p)
       if (out_parts & (1u << p)) gu |= body_part_joints(p);
@@ -659,6 +736,20 @@ class Recogniser {
     for (int p = 0; p < kBodyPartCount; ++p) c += (m >> p) & 1u;
     return c;
   }
+  /// Keeps the k nearest (d, i) seen so far in idx_ / dst_ (ascending; ties: the first met).
+  void insert_nearest(float v, int i, int k, int& found) {
+    int* idx = idx_.data();
+    float* d = dst_.data();
+    if (found < k) {
+      int p = found++;
+      while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+      d[p] = v; idx[p] = i;
+    } else if (v < d[k - 1]) {
+      int p = k - 1;
+      while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+      d[p] = v; idx[p] = i;
+    }
+  }
   /// Class-balanced vote over the `found` neighbours in idx_ (ties: the motion met first).
   int vote(int found) {
     const RecogniserModel& M = *model_;
@@ -670,16 +761,11 @@ class Recogniser {
         motion = c;
     return motion;
   }
-  /// The motion's pool_size() nearest windows to y_ into idx_ / dst_; returns how many.
-  int parts_for(int motion) {
+  /// Per-part distances of the window to the candidates cand[0..kc) of `motion` (ascending
+  /// whole-window distance) into part_distance_, and the parts beyond its HC / DM thresholds.
+  void classify_parts(int motion, const int* cand, int kc, BodyPartMask& out_parts, int& out_count) {
     const RecogniserModel& M = *model_;
-    return search_.knn(y_.data(), M.pool_size(), M.class_begin[motion], M.class_end[motion], idx_.data(), dst_.data());
-  }
-  /// Per-part distances of z_ to the candidates in idx_ (after parts_for) into part_distance_,
-  /// and the parts beyond the HC / DM thresholds of `motion`.
-  void classify_parts(int motion, int kc, BodyPartMask& out_parts, int& out_count) {
-    const RecogniserModel& M = *model_;
-    M.part_distances_to(M.separate_part_features() ? zp_.data() : z_.data(), idx_.data(), kc, scratch_.data(), M.config.local_scale,
+    M.part_distances_to(M.separate_part_features() ? zp_.data() : z_.data(), cand, kc, scratch_.data(), M.config.local_scale,
                         part_distance_);
     out_parts = 0;
     out_count = 0;
@@ -687,31 +773,6 @@ class Recogniser {
       if (part_distance_[p] > M.threshold(motion, p)) out_parts |= BodyPartMask(1u << p);
       if (part_distance_[p] > M.dm_threshold(motion, p)) ++out_count;
     }
-  }
-  /// Brute-force k nearest columns of Y in [begin, end) to q into idx_ / dst_.
-  int detail_knn(const Eigen::MatrixXf& Y, const Eigen::VectorXf& norms, const float* q, int k, int begin, int end) {
-    const int n = end - begin;
-    Eigen::Map<const Eigen::VectorXf> Q(q, Y.rows());
-    auto seg = kdist_.segment(begin, n);
-    seg.noalias() = Y.middleCols(begin, n).transpose() * Q;
-    const float qn = Q.squaredNorm();
-    int found = 0;
-    int* idx = idx_.data();
-    float* d = dst_.data();
-    for (int i = 0; i < n; ++i) {
-      float v = norms[begin + i] - 2.0f * seg[i] + qn;
-      if (v < 0) v = 0;
-      if (found < k) {
-        int p = found++;
-        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
-        d[p] = v; idx[p] = begin + i;
-      } else if (v < d[k - 1]) {
-        int p = k - 1;
-        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
-        d[p] = v; idx[p] = begin + i;
-      }
-    }
-    return found;
   }
   int first_of(int c, int found) const {
     for (int a = 0; a < found; ++a)
@@ -730,12 +791,13 @@ class Recogniser {
   std::vector<int> idx_;
   std::vector<float> dst_;
   std::vector<double> scratch_;   // part_distances_to
-  std::vector<float> zw_, yw_;    // robust_vote: the window without one part
+  std::vector<int> pool_i_, pool_n_, slot_i_, hyp_motion_;  // per motion pools, vote slots, proposed motions
+  std::vector<float> pool_d_, slot_pd_, zv_;
   std::vector<double> rawp_;      // part features (part_subwindows > 1)
   std::vector<float> zp_, zp_tmp_;
-  Eigen::VectorXf kdist_;         // robust_vote: distances to every column
   std::vector<double> votes_;
   double part_distance_[kBodyPartCount] = {};
+  double best_distance_[kBodyPartCount] = {};
   Intention intention_;
   long frame_counter_ = 0;
 };
