@@ -4,7 +4,16 @@
 # travel (metres, within 1 cm).
 import sys
 
-import bpy
+import numpy
+
+# Debian's Blender 3.4 glTF importer uses numpy.bool, which numpy 1.24 (Debian 12) removed.
+if not hasattr(numpy, "bool") or numpy.bool is not bool:
+    try:
+        numpy.bool = bool
+    except Exception:
+        pass
+
+import bpy  # noqa: E402
 
 argv = sys.argv[sys.argv.index("--") + 1:]
 path, want_bones, want_frames, want_travel = argv[0], int(argv[1]), int(argv[2]), float(argv[3])
@@ -20,7 +29,7 @@ if len(arms) != 1:
 arm = arms[0]
 bones = len(arm.data.bones)
 action = arm.animation_data.action if arm.animation_data else None
-root = arm.data.bones[0].name
+root = [b for b in arm.data.bones if b.parent is None][0].name
 keys = []
 if action:
     for fc in action.fcurves:

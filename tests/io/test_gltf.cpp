@@ -266,6 +266,23 @@ std::string extensions_of(const std::string& report, const fs::path& file) {
   return report.substr(k + 11, report.find(' ', k) - k - 11);
 }
 
+/// Runs the puppet on the shipped demo (data/demo) into `dir`; false (and a WARN) when not built.
+bool run_puppet(const fs::path& dir) {
+  const fs::path puppet = fs::path(PUPPETRY_BINARY_DIR) / "examples" / "puppet" / "puppetry-puppet";
+  if (!fs::exists(puppet)) {
+    WARN("SKIPPED: puppetry-puppet not built (" << puppet.string() << ")");
+    return false;
+  }
+  const fs::path src = puppetry_test::source_dir();
+  int rc = 0;
+  const std::string log = run_capture(q(puppet) + " --recording " + q(src / "data" / "demo" / "performer.jsonl") + " --database " +
+                                          q(src / "data" / "demo" / "INDEX.tsv") + " --out " + q(dir) + " --quiet",
+                                      rc);
+  INFO(log);
+  REQUIRE(rc == 0);
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("a clip exported as glTF reads back with its bones, frames and root travel", "[io][gltf]") {
@@ -322,19 +339,8 @@ TEST_CASE("glTF-Validator: the clip's .glb and .vrma have no errors", "[io][gltf
 }
 
 TEST_CASE("the puppet's demo run: character.glb and .vrma validate and match character.bvh", "[io][gltf][puppet]") {
-  const fs::path puppet = fs::path(PUPPETRY_BINARY_DIR) / "examples" / "puppet" / "puppetry-puppet";
-  if (!fs::exists(puppet)) {
-    WARN("SKIPPED: puppetry-puppet not built (" << puppet.string() << ")");
-    return;
-  }
   const fs::path dir = out_dir("puppet");
-  const fs::path src = puppetry_test::source_dir();
-  int rc = 0;
-  const std::string log = run_capture(q(puppet) + " --recording " + q(src / "data" / "demo" / "performer.jsonl") + " --database " +
-                                          q(src / "data" / "demo" / "INDEX.tsv") + " --out " + q(dir) + " --quiet",
-                                      rc);
-  INFO(log);
-  REQUIRE(rc == 0);
+  if (!run_puppet(dir)) return;
   REQUIRE(fs::exists(dir / "character.glb"));
   REQUIRE(fs::exists(dir / "character.vrma"));
   const Clip bvh = bvh::read_bvh((dir / "character.bvh").string());
@@ -353,12 +359,20 @@ TEST_CASE("Blender's glTF importer reads the .glb with all bones, frames and roo
     WARN("SKIPPED: blender not installed (Debian: apt-get install blender python3-numpy)");
     return;
   }
-  const Clip clip = test_clip().resampled(30.0);  // Blender keys frames at the scene rate
+  // The puppet's demo character.glb (30 fps) against its character.bvh; without the puppet, a clip at 30 Hz.
   const fs::path dir = out_dir("blender");
-  gltf::write_glb((dir / "clip.glb").string(), clip);
+  fs::path glb = dir / "character.glb";
+  Clip clip;
+  if (run_puppet(dir)) {
+    clip = bvh::read_bvh((dir / "character.bvh").string());
+  } else {
+    clip = test_clip().resampled(30.0);
+    glb = dir / "clip.glb";
+    gltf::write_glb(glb.string(), clip);
+  }
   int rc = 0;
   const std::string cmd = "blender -b --factory-startup --python " + q(fs::path(PUPPETRY_SOURCE_DIR) / "tests" / "io" / "blender_import_gltf.py") +
-                          " -- " + q(dir / "clip.glb") + " " + std::to_string(clip.skeleton.size()) + " " +
+                          " -- " + q(glb) + " " + std::to_string(clip.skeleton.size()) + " " +
                           std::to_string(clip.frame_count()) + " " + std::to_string(root_travel(clip));
   const std::string out = run_capture(cmd, rc);
   INFO(out);
@@ -366,6 +380,7 @@ TEST_CASE("Blender's glTF importer reads the .glb with all bones, frames and roo
     WARN("SKIPPED: Blender's glTF importer needs numpy (Debian: apt-get install python3-numpy)");
     return;
   }
+  WARN(out.substr(std::min(out.size(), out.find("PUPPETRY_BLENDER "))));
   CHECK(rc == 0);
   CHECK(out.find("PUPPETRY_BLENDER_OK") != std::string::npos);
 }
