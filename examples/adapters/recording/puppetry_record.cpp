@@ -13,7 +13,8 @@
 // the header line, then each frame line as it is in the file, at the time its "t" says (from
 // the first frame) divided by --rate (default 1 = real time; 0 = as fast as possible), to stdout
 // (--to -, the default) or as one UDP datagram per line to 127.0.0.1:PORT (--to udp:PORT).
-// A reader closing the pipe ends the replay (exit 3).
+// When a write blocks (the reader is busy, e.g. loading its database) the schedule resumes from
+// there instead of bursting the backlog. A reader closing the pipe ends the replay (exit 3).
 //
 // --tracker15 maps the file's joints onto the 15 tracker joints; --rate resamples by timestamp
 // (TrackerResampler: gaps over 0.5 s stay gaps). --tilt/--height place a tilted sensor (the
@@ -102,6 +103,8 @@ int replay(const std::string& path, double rate, const std::string& to) {
   bool have_t0 = false;
   double t0 = 0;
   const auto start = std::chrono::steady_clock::now();
+  auto clock0 = start, due = start;  // the schedule; shifted when a write blocks (no burst after it)
+  double paused = 0;
   while (std::getline(in, s)) {
     ++line_no;
     if (!s.empty() && s.back() == '\r') s.pop_back();
@@ -114,9 +117,10 @@ int replay(const std::string& path, double rate, const std::string& to) {
         throw Error(path + ":" + std::to_string(line_no) + ": " + e.what());
       }
       if (!have_t0) t0 = t, have_t0 = true;
-      if (rate > 0)
-        std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                  std::chrono::duration<double>((t - t0) / rate)));
+      if (rate > 0) {
+        due = clock0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>((t - t0) / rate));
+        std::this_thread::sleep_until(due);
+      }
       ++frames;
     }
     if (sock >= 0) {
@@ -131,6 +135,11 @@ int replay(const std::string& path, double rate, const std::string& to) {
         return 3;
       }
     }
+    const auto late = std::chrono::steady_clock::now() - due;
+    if (rate > 0 && late > std::chrono::milliseconds(100)) {  // the reader was not reading: resume, do not burst
+      clock0 += late;
+      paused += std::chrono::duration<double>(late).count();
+    }
   }
   if (sock < 0 && std::fflush(stdout) != 0) {
     std::fprintf(stderr, "puppetry-record: the reader closed the stream after %ld frames\n", frames);
@@ -138,8 +147,8 @@ int replay(const std::string& path, double rate, const std::string& to) {
   }
   if (sock >= 0) ::close(sock);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::fprintf(stderr, "puppetry-record: replayed %ld frames of %s in %.2f s to %s%s\n", frames, path.c_str(), secs,
-               to == "-" ? "stdout" : ("udp 127.0.0.1:" + to.substr(4)).c_str(),
+  std::fprintf(stderr, "puppetry-record: replayed %ld frames of %s in %.2f s (%.2f s waiting for the reader) to %s%s\n", frames,
+               path.c_str(), secs, paused, to == "-" ? "stdout" : ("udp 127.0.0.1:" + to.substr(4)).c_str(),
                refused ? (" (" + std::to_string(refused) + " datagrams refused: nobody listening)").c_str() : "");
   return 0;
 }
