@@ -75,3 +75,22 @@ if(TARGET puppetry-record AND EXISTS ${PUPPETRY_DEFAULT_DATA}/kinect/utkinect_ac
                    -DEXPECT_RC=2 "-DEXPECT_MESSAGE=CMakeLists.txt:1: bad JSON"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 endif()
+
+# The live stream end to end (issue 14 item 3): the demo performer through puppetry-puppet
+# --stream - (lossless and paced) and --stream udp:PORT gives the --recording timeline.
+if(TARGET puppetry-puppet AND TARGET puppetry-record)
+  set_property(GLOBAL APPEND PROPERTY PUPPETRY_TEST_TARGETS puppetry-puppet puppetry-record)
+  set(_demo ${PUPPETRY_SOURCE_DIR}/data/demo/performer.jsonl)
+  set(_sout ${CMAKE_CURRENT_BINARY_DIR}/stream_e2e)
+  add_test(NAME puppet_stream_stdin
+           COMMAND ${CMAKE_COMMAND} -DPUPPET=$<TARGET_FILE:puppetry-puppet> -DRECORD=$<TARGET_FILE:puppetry-record>
+                   -DDEMO=${_demo} -DOUT=${_sout} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_stream.cmake)
+  set_tests_properties(puppet_stream_stdin PROPERTIES TIMEOUT 600)
+  if(UNIX)
+    add_test(NAME puppet_stream_udp
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_stream_udp.sh $<TARGET_FILE:puppetry-puppet>
+                     $<TARGET_FILE:puppetry-record> ${_demo} ${CMAKE_CURRENT_BINARY_DIR}/stream_udp
+                     ${_sout}/rec/timeline.json 990)
+    set_tests_properties(puppet_stream_udp PROPERTIES TIMEOUT 300 DEPENDS puppet_stream_stdin)
+  endif()
+endif()
