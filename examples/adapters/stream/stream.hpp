@@ -162,6 +162,13 @@ struct StreamStats {
   long rejected() const { return oversized + binary + bad + time; }
 };
 
+/// A number for messages ("%.6g").
+inline std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
 /// One line summary of the counts.
 inline std::string summary_text(const StreamStats& s) {
   std::string t = std::to_string(s.lines) + " lines, " + std::to_string(s.frames) + " frames";
@@ -306,12 +313,6 @@ class StreamParser {
     }
     if (kind != LineKind::kFrame) return;
     accept(ln);
-  }
-
-  static std::string num(double v) {
-    char b[40];
-    std::snprintf(b, sizeof b, "%.6g", v);
-    return b;
   }
 
   void accept(long ln) {
@@ -522,7 +523,7 @@ class StreamSource {
     ended_ = true;
     if (r == FrameQueue::Pop::kTimeout) {
       timed_out_ = true;
-      say("no frame for " + std::to_string(opt_.timeout) + " s: the stream ends");
+      say("no frame for " + num(opt_.timeout) + " s: the stream ends");
     }
     if (r == FrameQueue::Pop::kInterrupted) say("interrupted: the stream ends");
     shutdown();
