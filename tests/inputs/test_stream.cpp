@@ -290,7 +290,7 @@ TEST_CASE("stream: 100 000 malformed and valid lines through a pipe: flat memory
   }
   writer.join();
   const long rss_end = rss_kb();
-  INFO("RSS after warm-up " << rss_warm << " kB, at the end " << rss_end << " kB; " << src.summary());
+  WARN("100 000 lines: RSS after 5000 frames " << rss_warm << " kB, at the end " << rss_end << " kB; " << src.summary());
   CHECK(got == expect);  // no lost valid frame, same order and times
   const StreamStats s = src.stats();
   CHECK(s.lines == kLines);
