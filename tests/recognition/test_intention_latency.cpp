@@ -2,7 +2,7 @@
 // as "HC of the new motion" (the window straddles two motions) is confirmed on the motion's
 // evidence, a mode / parts refinement of the held motion confirms faster, and steady input with
 // flicker still changes at most once per 3 s. No allocation per frame.
-#include "alloc_counter.hpp"
+#include <alloc_count.hpp>
 
 #include <puppetry/recognition/intention_filter.hpp>
 
@@ -113,7 +113,7 @@ TEST_CASE("intention filter latency: steady input with flicker changes at most o
 TEST_CASE("intention filter latency: no allocation per frame", "[filter][latency][alloc]") {
   IntentionFilter f;
   int k = 0;
-  const double per_call = puppetry_rec_test::allocations_per_call([&] {
+  const double per_call = alloc_hook::allocations_per_call([&] {
     const Intention raw = (k++ / 7) % 2 ? hc(1, kArm) : mc(k % 3);
     f.update(raw, kDt);
   }, 300);
