@@ -6,5 +6,6 @@ puppetry_add_test(NAME test_controller SOURCES
   test_environment.cpp
   test_objects.cpp
   test_alloc.cpp
+  test_runtime.cpp
   test_real_data.cpp
   test_intention_filter.cpp)

@@ -1,44 +1,14 @@
-// Controller::update allocates nothing after construction and warm-up (DESIGN.md: runtime jobs
-// do not allocate): global operator new / delete are counted in this test executable.
+// Controller::update / advance allocate nothing after construction and warm-up (DESIGN.md:
+// runtime jobs do not allocate), nor does copying their outputs: the counting allocator of
+// tests/support/alloc_hook.hpp (operator new and, on glibc, malloc) in this test executable.
 #include <puppetry/control/controller.hpp>
 
 #include "scenario.hpp"
 
+#include <alloc_hook.hpp>
 #include <catch2/catch.hpp>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<long> g_news{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-// The nothrow forms too (Catch2 registers test cases with `new (std::nothrow)`): under
-// AddressSanitizer the default nothrow new is ASan's own and does not call the replaced
-// operator new, so its blocks reached the replaced delete's std::free — an alloc-dealloc
-// mismatch report when the full suite first ran under ASan (at exit, in Catch's cleanup).
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try {
-    return operator new(n);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include <vector>
 
 using namespace puppetry;
 using synth::V;
@@ -79,20 +49,78 @@ TEST_CASE("Controller::update allocates nothing after construction (all modes, E
   }
   for (int k = 0; k < 12; ++k) ctl.update(frames[k], dt);  // warm-up (calibration happens here)
   int modes = 0;
-  g_news = 0;
-  g_counting = true;
-  ::operator delete(::operator new(16));  // the hook counts (a direct call cannot be elided)
-  { std::vector<int> v(8, 1); REQUIRE(v[7] == 1); }
-  g_counting = false;
-  REQUIRE(g_news.load() == 2);
-  g_news = 0;
-  g_counting = true;
-  for (std::size_t k = 12; k < frames.size(); ++k) {
-    const CharacterState& st = ctl.update(frames[k], dt);
-    modes |= 1 << static_cast<int>(st.mode);
+  {  // the hook counts (a direct call cannot be elided)
+    const long long before = alloc_hook::allocation_count();
+    ::operator delete(::operator new(16));
+    { std::vector<int> v(8, 1); REQUIRE(v[7] == 1); }
+    REQUIRE(alloc_hook::allocation_count() - before == 2);
   }
-  g_counting = false;
-  CHECK(g_news.load() == 0);
+  const long long n = allocations_during([&] {
+    for (std::size_t k = 12; k < frames.size(); ++k) {
+      const CharacterState& st = ctl.update(frames[k], dt);
+      modes |= 1 << static_cast<int>(st.mode);
+    }
+  });
+  CHECK(n == 0);
   CHECK(modes == 7);  // DM, MC and HC all ran
+  CHECK(ctl.state().pose.valid());
+}
+
+TEST_CASE("update(frame) + advance(dt) at 90 Hz, smoothing, write_transforms and copying the state allocate nothing",
+          "[controller][alloc][runtime]") {
+  const Skeleton character = synth::cmu_like();
+  const Skeleton performer = synth::cmu_like(0.75);
+  const BodyPartMask arms = BodyPartMask((1u << kBodyLeftArm) | (1u << kBodyRightArm));
+  using S = ScriptedRecogniser;
+  ScriptedRecogniser script({{1.0, S::dm()},
+                             {3.0, S::mc(synth::kWalk)},
+                             {5.0, S::hc(synth::kWalkLeft, arms)},
+                             {6.0, S::mc(synth::kJump)},
+                             {1e300, S::dm()}});
+  ControllerOptions opt;
+  opt.auto_calibrate_frames = 10;
+  opt.smooth_tracker = true;
+  opt.engine_owns_root = true;
+  Controller<ScriptedRecogniser> ctl(character, synth::library(character), script, opt);
+  SceneObject box;
+  box.position = V(0.3, 1.0, 3.0);
+  ctl.objects().objects.push_back(box);
+  std::vector<TrackerFrame> frames;
+  for (int k = 0; k < 240; ++k) {
+    const double t = k / 30.0;
+    Pose q = k < 10 ? synth::standing(performer) : (k % 60 < 30 ? synth::waving(performer, t) : synth::reaching(performer));
+    TrackerFrame f = synth::sensor_frame(performer, q, t);
+    if (k % 13 == 0) f.confidence[kRightHand] = 0.0f;  // dropouts
+    frames.push_back(f);
+  }
+  const int n = character.size();
+  std::vector<JointTransform<float>> local(n), world(n);
+  std::vector<JointTransform<double>> world_d(n);
+  CharacterState copy;
+  for (int k = 0; k < 12; ++k) {  // warm-up (calibration happens here)
+    ctl.advance(1.0 / 90);
+    ctl.update(frames[k]);
+  }
+  int modes = 0, events = 0;
+  const long long count = allocations_during([&] {
+    for (std::size_t k = 12; k < frames.size(); ++k) {
+      ctl.advance(1.0 / 90);
+      ctl.advance(1.0 / 90);
+      const CharacterState& st = ctl.update(frames[k]);
+      modes |= 1 << static_cast<int>(st.mode);
+      events += st.character_events.size();
+      ctl.write_transforms(local.data(), world.data(), n);
+      ctl.write_transforms(static_cast<JointTransform<double>*>(nullptr), world_d.data(), n, OutputSpace::World);
+      copy = st;  // fixed-capacity state: a copy, no allocation
+      const CharacterState again = st;
+      events += again.positions.size() == n ? 0 : 1000;
+    }
+    for (int r = 0; r < 30; ++r) ctl.advance(1.0 / 90);  // the tracker stops: extrapolate, then hold
+  });
+  CHECK(count == 0);
+  CHECK(modes == 7);
+  CHECK(events > 5);
+  CHECK(events < 1000);
+  CHECK(copy.pose.valid());
   CHECK(ctl.state().pose.valid());
 }
