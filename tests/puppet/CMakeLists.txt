@@ -1,7 +1,10 @@
 # puppetry-puppet end to end: the shipped demo (no ../shared data), real CMU clips through the
-# performer simulator, real Kinect recordings (skipped without ../shared/data), error paths.
+# performer simulator, real Kinect recordings (skipped without ../shared/data), error paths; the
+# demo rendered at 90 Hz with 30 Hz tracker frames (test_render_rate.cpp, in-process).
 if(TARGET puppetry::json AND TARGET puppetry-puppet)
-  puppetry_add_test(NAME test_puppet SOURCES test_puppet.cpp LIBS puppetry::json)
+  puppetry_add_test(NAME test_puppet SOURCES test_puppet.cpp test_render_rate.cpp LIBS puppetry::json)
+  # test_render_rate.cpp drives the puppet's glue (examples/puppet/puppet.hpp) in-process
+  target_include_directories(test_puppet PRIVATE ${PUPPETRY_SOURCE_DIR}/examples/puppet ${PUPPETRY_SOURCE_DIR}/examples/viewer)
   add_dependencies(test_puppet puppetry-puppet)
   target_compile_definitions(test_puppet PRIVATE PUPPETRY_PUPPET_EXE="$<TARGET_FILE:puppetry-puppet>")
 else()
