@@ -11,11 +11,20 @@
 #include <puppetry/core/joint_map.hpp>
 #include <puppetry/input/skeleton_source.hpp>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
 namespace puppetry {
 namespace trackers {
+
+namespace detail {
+inline std::string fps_text(double rate) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", rate);
+  return b;
+}
+}  // namespace detail
 
 /// The formats read_tracker_file() knows, as given to `puppetry-puppet --tracker FORMAT FILE`.
 inline const std::vector<std::string>& tracker_formats() {
@@ -60,7 +69,7 @@ inline TrackerTake read_tracker_file(const std::string& format, const std::strin
     t.frames = m.frames;
     t.bodies = m.bodies;
     t.note = std::to_string(m.frames.size()) + " frames (" + m.layout + ", " + (m.timed ? "timed" : "untimed") + ", " +
-             std::to_string(m.rate) + " fps)" + (m.hip_centred ? ", hip-centred" : "") +
+             detail::fps_text(m.rate) + " fps)" + (m.hip_centred ? ", hip-centred" : "") +
              (m.floor_from_feet ? ": floor from the feet, no root travel" : "");
   } else if (format == "k4abt") {
     const k4abt::Take k = k4abt::read_k4abt(path);

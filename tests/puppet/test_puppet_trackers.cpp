@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -72,6 +73,19 @@ TEST_CASE("puppet --tracker mediapipe on the real squats: no confident locomotio
                           << " % (locomotion " << 100 * loco << " %) of " << t.size() << " frames");
   CHECK(loco <= 0.10);
   CHECK(s.dump().find("\"finite\":true") != std::string::npos);
+  // Hip-centred input, floor from the feet: the character squats on the spot (no root travel
+  // across the floor; its hips go down and up with the performer's).
+  double x0 = 1e9, x1 = -1e9, z0 = 1e9, z1 = -1e9, y0 = 1e9, y1 = -1e9;
+  for (std::size_t k = 30; k < t.size(); ++k) {  // after the retargeter's calibration frames
+    const auto& r = t[k]["root"];
+    x0 = std::min(x0, r[0].get<double>()), x1 = std::max(x1, r[0].get<double>());
+    y0 = std::min(y0, r[1].get<double>()), y1 = std::max(y1, r[1].get<double>());
+    z0 = std::min(z0, r[2].get<double>()), z1 = std::max(z1, r[2].get<double>());
+  }
+  WARN("real squats: character root x " << x0 << " .. " << x1 << ", y " << y0 << " .. " << y1 << ", z " << z0 << " .. " << z1 << " m");
+  CHECK(x1 - x0 < 0.2);
+  CHECK(z1 - z0 < 0.2);
+  CHECK(y1 - y0 > 0.2);
 }
 
 TEST_CASE("puppet --tracker: a CMU walk as MediaPipe and k4abt takes is recognised like the same clip as 15 joints", "[puppet][trackers][cmu]") {
@@ -91,7 +105,8 @@ TEST_CASE("puppet --tracker: a CMU walk as MediaPipe and k4abt takes is recognis
   struct Case {
     std::string name, args;
   };
-  double mc[3] = {};
+  double mc[3] = {}, agree[3] = {};
+  nlohmann::json first;
   int i = 0;
   for (const Case& c : {Case{"15 joints", "--performer-asf " + q(asf_path) + " --performer-amc " + q(amc_path)},
                         Case{"mediapipe", "--tracker mediapipe " + q(dir / "walk_mediapipe.jsonl")},
@@ -100,10 +115,17 @@ TEST_CASE("puppet --tracker: a CMU walk as MediaPipe and k4abt takes is recognis
     REQUIRE(run(c.args + db + " --out " + q(out), dir / ("log-" + std::to_string(i) + ".txt")) == 0);
     const auto t = nlohmann::json::parse(slurp(out / "timeline.json"));
     mc[i] = share(t, "MC", "walk_forward");
-    WARN("16_15 walk as " << c.name << ": MC walk_forward " << 100 * mc[i] << " % of " << t.size() << " frames");
+    if (i == 0) first = t;
+    long same = 0;
+    for (std::size_t k = 0; k < t.size() && k < first.size(); ++k) same += t[k]["mode"] == first[k]["mode"] && t[k]["motion"] == first[k]["motion"];
+    agree[i] = first.empty() ? 0.0 : double(same) / first.size();
+    WARN("16_15 walk as " << c.name << ": MC walk_forward " << 100 * mc[i] << " % of " << t.size() << " frames; same mode and motion as 15 joints on "
+                          << 100 * agree[i] << " % of frames");
     ++i;
   }
   CHECK(mc[0] > 0.5);
   CHECK(std::abs(mc[1] - mc[0]) <= 0.05);
   CHECK(std::abs(mc[2] - mc[0]) <= 0.05);
+  CHECK(agree[1] >= 0.95);
+  CHECK(agree[2] >= 0.95);
 }
