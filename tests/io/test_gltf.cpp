@@ -237,7 +237,11 @@ std::string validate(const std::vector<fs::path>& files) {
   const fs::path modules = prefix / "node_modules";
   int rc = 0;
   if (!fs::exists(modules / "gltf-validator" / "package.json")) {
-    const std::string log = run_capture("npm install --no-audit --no-fund --prefix " + q(prefix) + " gltf-validator", rc);
+    // ctest may run two cases at once: one npm install at a time (flock, util-linux), the second sees the first's.
+    fs::create_directories(prefix);
+    const std::string install = "test -f " + q(modules / "gltf-validator" / "package.json") +
+                                " || npm install --no-audit --no-fund --prefix " + q(prefix) + " gltf-validator";
+    const std::string log = run_capture(have("flock") ? "flock " + q(prefix / ".install.lock") + " sh -c \"" + install + "\"" : install, rc);
     if (rc != 0 || !fs::exists(modules / "gltf-validator" / "package.json")) {
       WARN("SKIPPED: npm install gltf-validator failed (rc " << rc << "): " << log);
       return {};
