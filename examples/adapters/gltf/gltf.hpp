@@ -266,7 +266,7 @@ inline void write_glb(const std::string& path, const Clip& clip, const Options& 
 
 /// The clip reduced to the VRM humanoid bones: skeleton joint i = the i-th bone `map` has (names
 /// are VRM bone names, parent = nearest mapped ancestor), each bone's world rotation and the
-/// hips' world position kept. `bones_out[i]` receives the HumanoidBone of joint i.
+/// hips' world position kept; the rest pose stands on the floor (y = 0). `bones_out[i]` receives the HumanoidBone of joint i.
 inline Clip humanoid_clip(const Clip& clip, const HumanoidMap& map, std::vector<HumanoidBone>* bones_out = nullptr) {
   detail::check_clip(clip, "humanoid clip");
   const Skeleton& s = clip.skeleton;
@@ -296,13 +296,19 @@ inline Clip humanoid_clip(const Clip& clip, const HumanoidMap& map, std::vector<
     new_parent.push_back(a < 0 ? -1 : new_index[static_cast<std::size_t>(a)]);
   }
   const auto rest = detail::rest_positions(s);
+  // The rest hips stand on the floor: lifted so the lowest rest joint or bone tip is at y = 0
+  // (VRM players scale the hips' translation by the avatar's hips height over this one).
+  double lowest = std::numeric_limits<double>::max();
+  for (int j = 0; j < s.size(); ++j)
+    lowest = std::min({lowest, rest[static_cast<std::size_t>(j)].y(), rest[static_cast<std::size_t>(j)].y() + s.tips[static_cast<std::size_t>(j)].y()});
+  const Eigen::Vector3d lift(0, -lowest, 0);
   Clip out;
   out.name = clip.name;
   out.fps = clip.fps;
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const int j = joints[i];
     const int p = new_parent[i];
-    const Eigen::Vector3d off = p < 0 ? rest[static_cast<std::size_t>(j)] : Eigen::Vector3d(rest[static_cast<std::size_t>(j)] - rest[static_cast<std::size_t>(joints[static_cast<std::size_t>(p)])]);
+    const Eigen::Vector3d off = p < 0 ? Eigen::Vector3d(rest[static_cast<std::size_t>(j)] + lift) : Eigen::Vector3d(rest[static_cast<std::size_t>(j)] - rest[static_cast<std::size_t>(joints[static_cast<std::size_t>(p)])]);
     out.skeleton.add(humanoid_bone_name(static_cast<HumanoidBone>(bone_of[static_cast<std::size_t>(j)])), p, off);
     if (bones_out) bones_out->push_back(static_cast<HumanoidBone>(bone_of[static_cast<std::size_t>(j)]));
   }
