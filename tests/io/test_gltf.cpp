@@ -195,6 +195,9 @@ void check_vrma(const fs::path& vrma, const Clip& original) {
   const tinygltf::Value& hb = ext.Get("humanoid").Get("humanBones");
   REQUIRE(hb.IsObject());
   CHECK(m.meshes.empty());
+  // The rest pose stands on the floor: hips at standing height (VRM players scale hips motion by it).
+  REQUIRE(m.nodes.at(0).translation.size() == 3);
+  CHECK(m.nodes[0].translation[1] > 0.5);
   const HumanoidMap map = humanoid_bones(original.skeleton);
   int mapped = 0;
   for (int j : map) mapped += j >= 0;
@@ -227,26 +230,38 @@ void check_vrma(const fs::path& vrma, const Clip& original) {
   CHECK(worst_deg < 0.1);
 }
 
-/// The validator's summary line for each file; empty (and a WARN) when it cannot be run.
-std::string validate(const std::vector<fs::path>& files) {
+/// <build>/node/node_modules with the npm `packages` installed (npm install --prefix <build>/node,
+/// once); empty (and a WARN naming what is missing) when node/npm are absent or the install fails.
+fs::path npm_modules(const std::vector<std::string>& packages) {
   if (!have("node") || !have("npm")) {
-    WARN("SKIPPED: node/npm not installed (Debian: apt-get install nodejs npm); glTF-Validator not run");
+    WARN("SKIPPED: node/npm not installed (Debian: apt-get install nodejs npm); npm checks not run");
     return {};
   }
   const fs::path prefix = fs::path(PUPPETRY_BINARY_DIR) / "node";
   const fs::path modules = prefix / "node_modules";
+  std::string test = "true", names;
+  for (const auto& p : packages) {
+    test += " && test -f " + q(modules / p / "package.json");
+    names += " " + p;
+  }
+  fs::create_directories(prefix);
+  // ctest may run two cases at once: one npm install at a time (flock, util-linux), the second sees the first's.
+  const std::string install = "{ " + test + "; } || npm install --no-audit --no-fund --prefix " + q(prefix) + names;
   int rc = 0;
-  if (!fs::exists(modules / "gltf-validator" / "package.json")) {
-    // ctest may run two cases at once: one npm install at a time (flock, util-linux), the second sees the first's.
-    fs::create_directories(prefix);
-    const std::string install = "test -f " + q(modules / "gltf-validator" / "package.json") +
-                                " || npm install --no-audit --no-fund --prefix " + q(prefix) + " gltf-validator";
-    const std::string log = run_capture(have("flock") ? "flock " + q(prefix / ".install.lock") + " sh -c \"" + install + "\"" : install, rc);
-    if (rc != 0 || !fs::exists(modules / "gltf-validator" / "package.json")) {
-      WARN("SKIPPED: npm install gltf-validator failed (rc " << rc << "): " << log);
+  const std::string log = run_capture(have("flock") ? "flock " + q(prefix / ".install.lock") + " sh -c \"" + install + "\"" : install, rc);
+  for (const auto& p : packages)
+    if (rc != 0 || !fs::exists(modules / p / "package.json")) {
+      WARN("SKIPPED: npm install" << names << " failed (rc " << rc << "): " << log);
       return {};
     }
-  }
+  return modules;
+}
+
+/// The validator's summary line for each file; empty (and a WARN) when it cannot be run.
+std::string validate(const std::vector<fs::path>& files) {
+  const fs::path modules = npm_modules({"gltf-validator"});
+  if (modules.empty()) return {};
+  int rc = 0;
   std::string cmd = "node " + q(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "gltf-validate.js") + " --modules " + q(modules);
   for (const auto& f : files) cmd += " " + q(f);
   const std::string out = run_capture(cmd, rc);
@@ -340,6 +355,22 @@ TEST_CASE("glTF-Validator: the clip's .glb and .vrma have no errors", "[io][gltf
   CHECK(count_of(report, dir / "clip.glb", "warnings") == 0);
   CHECK(count_of(report, dir / "clip.vrma", "errors") == 0);
   CHECK(extensions_of(report, dir / "clip.vrma") == "VRMC_vrm_animation");
+}
+
+TEST_CASE("three-vrm's VRM animation loader reads the .vrma: 22 bone tracks, hips motion, no warning", "[io][gltf][vrma][three]") {
+  const Clip clip = test_clip();
+  const fs::path dir = out_dir("three");
+  gltf::write_vrma((dir / "clip.vrma").string(), clip);
+  const fs::path modules = npm_modules({"three", "@pixiv/three-vrm-animation"});
+  if (modules.empty()) return;
+  int rc = 0;
+  const std::string out = run_capture("node " + q(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "vrma-three-check.mjs") + " " + q(modules) +
+                                      " " + q(dir / "clip.vrma"), rc);
+  WARN(out);
+  CHECK(rc == 0);
+  CHECK(out.find("rotation_tracks=22 ") != std::string::npos);
+  CHECK(out.find("hips_keys=" + std::to_string(clip.frame_count()) + " ") != std::string::npos);
+  CHECK(out.find("warnings=0") != std::string::npos);  // e.g. "might violate the VRM T-pose"
 }
 
 TEST_CASE("the puppet's demo run: character.glb and .vrma validate and match character.bvh", "[io][gltf][puppet]") {
