@@ -148,7 +148,7 @@ TEST_CASE("stream: the demo performer in random chunks gives the recording's fra
   CHECK(c.msgs.size() == 0);
 }
 
-TEST_CASE("stream: hostile lines are rejected one by one, naming the line; valid frames pass", "[inputs][stream]") {
+TEST_CASE("stream: hostile lines are rejected one by one naming the line and valid frames pass", "[inputs][stream]") {
   StreamOptions o;
   o.max_line = 4096;
   Collect c(o);
@@ -203,7 +203,7 @@ TEST_CASE("stream: hostile lines are rejected one by one, naming the line; valid
   CHECK(s.untracked == 15);
 }
 
-TEST_CASE("stream: a restarted sender's clock is followed; a burst of bad lines is counted, messages thinned", "[inputs][stream]") {
+TEST_CASE("stream: a restarted sender's clock is followed and a burst of bad lines is counted with thinned messages", "[inputs][stream]") {
   Collect c;
   c.feed(header15());
   for (int k = 0; k < 10; ++k) c.feed(frame_line(100.0 + k / 30.0));
@@ -226,7 +226,7 @@ TEST_CASE("stream: a restarted sender's clock is followed; a burst of bad lines 
   CHECK(c.msgs.count("line 1062: bad JSON") == 1);  // the 1000th
 }
 
-TEST_CASE("stream: 100 000 malformed and valid lines through a pipe: flat memory, the valid timeline intact",
+TEST_CASE("stream: 100 000 malformed and valid lines through a pipe keep memory flat and the valid timeline intact",
           "[inputs][stream]") {
   int fds[2];
   REQUIRE(::pipe(fds) == 0);
@@ -302,7 +302,7 @@ TEST_CASE("stream: 100 000 malformed and valid lines through a pipe: flat memory
   CHECK(rss_end - rss_warm < 8 * 1024);  // ~140 MB went through
 }
 
-TEST_CASE("stream: next() does not allocate; a burst with a full queue drops the oldest, counted", "[inputs][stream]") {
+TEST_CASE("stream: next() does not allocate and a burst into a full queue drops the oldest frames counted", "[inputs][stream]") {
   int fds[2];
   REQUIRE(::pipe(fds) == 0);
   Messages msgs;
@@ -332,7 +332,7 @@ TEST_CASE("stream: next() does not allocate; a burst with a full queue drops the
   CHECK(msgs.count("dropped the oldest queued frame") >= 10);
 }
 
-TEST_CASE("stream: a stall shorter than the timeout is waited out, a longer one ends the stream; a closed pipe ends it",
+TEST_CASE("stream: a short stall is waited out and a longer one or a closed pipe ends the stream",
           "[inputs][stream]") {
   int fds[2];
   REQUIRE(::pipe(fds) == 0);
@@ -387,7 +387,7 @@ TEST_CASE("stream: a stall shorter than the timeout is waited out, a longer one 
   CHECK_THROWS_WITH(s3.joints(), Catch::Contains("empty pipe: the stream ended before its first header or frame line"));
 }
 
-TEST_CASE("stream: UDP on 127.0.0.1, one datagram per line, through the normaliser; a bounded run", "[inputs][stream]") {
+TEST_CASE("stream: UDP on 127.0.0.1 with one datagram per line through the normaliser in a bounded run", "[inputs][stream]") {
   Messages msgs;
   StreamOptions o;
   o.timeout = 0.5;
