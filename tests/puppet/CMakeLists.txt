@@ -7,3 +7,12 @@ if(TARGET puppetry::json AND TARGET puppetry-puppet)
 else()
   message(STATUS "puppetry: nlohmann-json not found; test_puppet skipped")
 endif()
+
+# The tutorial's embedding snippet (examples/tutorials/embed.cpp) on the shipped demo: within 1
+# point of puppetry-puppet's agreement (issue 13 "Done when").
+if(TARGET puppetry-embed AND TARGET puppetry-puppet)
+  add_test(NAME tutorial_embed
+           COMMAND ${CMAKE_COMMAND} -DEMBED=$<TARGET_FILE:puppetry-embed> -DPUPPET=$<TARGET_FILE:puppetry-puppet>
+                   -DDEMO=${PUPPETRY_SOURCE_DIR}/data/demo -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embed-check
+                   -P ${PUPPETRY_SOURCE_DIR}/examples/tutorials/check_embed.cmake)
+endif()

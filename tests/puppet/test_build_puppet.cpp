@@ -50,11 +50,23 @@ Performer demo_performer() {
   return p;
 }
 
+/// The demo model of each method, built once for the test cases that only read it.
+std::shared_ptr<const PuppetModel> demo_model(PuppetMethod method = PuppetMethod::Default) {
+  static std::shared_ptr<const PuppetModel> m[2];
+  const int i = method == PuppetMethod::Paper ? 1 : 0;
+  if (!m[i]) {
+    PuppetConfig c;
+    c.method = method;
+    m[i] = build_puppet(demo_sources(), c);
+  }
+  return m[i];
+}
+
 }  // namespace
 
 TEST_CASE("build_puppet: library, recogniser and clip map over the same motions; window from the config", "[puppet][build]") {
   const PuppetSources src = demo_sources();
-  const auto model = build_puppet(src, PuppetConfig{});
+  const auto model = demo_model();
   REQUIRE(model->motions == puppet_motions());
   REQUIRE(model->library.motions.size() == model->motions.size());
   for (std::size_t i = 0; i < model->motions.size(); ++i) CHECK(model->library.motions[i].name == model->motions[i]);
@@ -83,7 +95,7 @@ TEST_CASE("build_puppet: library, recogniser and clip map over the same motions;
 
 TEST_CASE("PuppetRecogniser: Intention::clip is a library clip of the intention's motion, combination -1, no allocation",
           "[puppet][build][alloc]") {
-  const auto model = build_puppet(demo_sources(), PuppetConfig{});
+  const auto model = demo_model();
   const Performer perf = demo_performer();
   REQUIRE(perf.frames.size() > 1000);
   Controller<PuppetRecogniser> ctl(model->character, model->library, model->recogniser(), model->controller_options());
@@ -91,6 +103,7 @@ TEST_CASE("PuppetRecogniser: Intention::clip is a library clip of the intention'
   std::set<int> motions;
   for (std::size_t k = 0; k < perf.frames.size(); ++k) {
     const CharacterState& s = ctl.update(perf.frames[k], k ? perf.frames[k].time - perf.frames[k - 1].time : 1.0 / 30);
+    if (!s.calibrated) continue;  // the Controller has not asked the recogniser yet (raw = Intention{})
     const Intention& raw = s.raw;
     CHECK(raw.combination == -1);
     if (raw.mode == Mode::DM) {
@@ -121,9 +134,7 @@ TEST_CASE("PuppetRecogniser: Intention::clip is a library clip of the intention'
 }
 
 TEST_CASE("PaperPuppetRecogniser: combination is a CombinationTable index, motions in library space, no clip", "[puppet][build]") {
-  PuppetConfig c;
-  c.method = PuppetMethod::Paper;
-  const auto model = build_puppet(demo_sources(), c);
+  const auto model = demo_model(PuppetMethod::Paper);
   CHECK(model->window_frames() == FeatureWindow::frames_for(256.0, 30.0));
   CHECK_THROWS_AS(model->recogniser(), Error);
   PaperPuppetRecogniser rec = model->paper_recogniser();
@@ -193,9 +204,7 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
   fs::create_directories(dir);
   const std::string file = (dir / "demo.puppet").string();
   for (PuppetMethod method : {PuppetMethod::Default, PuppetMethod::Paper}) {
-    PuppetConfig c;
-    c.method = method;
-    const auto built = build_puppet(demo_sources(), c);
+    const auto built = demo_model(method);
     save_puppet_model(*built, file);
     const auto loaded = load_puppet_model(file);
     CHECK(loaded->motions == built->motions);
