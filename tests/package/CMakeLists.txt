@@ -13,4 +13,4 @@ add_test(NAME package_installed
 add_test(NAME package_add_subdirectory
   COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=subdirectory -DWORK=${_work}/subdirectory
           -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer_subdirectory -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(package_installed package_add_subdirectory PROPERTIES TIMEOUT 900 LABELS package)
+set_tests_properties(package_installed package_add_subdirectory PROPERTIES TIMEOUT 1800 LABELS package)

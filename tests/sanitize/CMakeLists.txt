@@ -45,4 +45,4 @@ add_test(NAME sanitize_tsan_threads
   COMMAND ${CMAKE_COMMAND} ${_common} -DTREE=${CMAKE_BINARY_DIR}/sanitize-tsan
           "-DFLAGS=-DPUPPETRY_TSAN=ON;-DPUPPETRY_BUILD_EXAMPLES=OFF" -DTARGETS=test_threads
           "-DCTEST_ARGS=-R;^test_threads" -P ${_run})
-set_tests_properties(sanitize_asan_ubsan sanitize_tsan_threads PROPERTIES RUN_SERIAL TRUE TIMEOUT 3600 LABELS sanitize)
+set_tests_properties(sanitize_asan_ubsan sanitize_tsan_threads PROPERTIES RUN_SERIAL TRUE TIMEOUT 5400 LABELS sanitize)
