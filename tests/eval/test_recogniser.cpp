@@ -22,11 +22,13 @@ const double kRest[kTrackerJointCount][3] = {
 
 /// Synthetic motion: 0 idle (tiny sway), 1 "walk" (limbs swing at 1 Hz), 2 "run" (2 Hz, larger).
 /// `subject` varies the amplitude and phase a little. `left_arm_motion` >= 0 swaps the left arm.
-TrackerFrame synth(int motion, int k, int subject, int left_arm_motion = -1) {
+TrackerFrame synth(int motion, int k, int subject, int left_arm_motion = -1, int right_arm_motion = -1) {
   TrackerFrame f;
   f.time = k / 30.0;
   for (int j = 0; j < kTrackerJointCount; ++j) {
-    const int m = (left_arm_motion >= 0 && body_part_of(j) == kBodyLeftArm) ? left_arm_motion : motion;
+    const int m = (left_arm_motion >= 0 && body_part_of(j) == kBodyLeftArm)    ? left_arm_motion
+                  : (right_arm_motion >= 0 && body_part_of(j) == kBodyRightArm) ? right_arm_motion
+                                                                                : motion;
     const double amp = (m == 0 ? 0.01 : m == 1 ? 0.15 : 0.3) * (1.0 + 0.08 * subject);
     const double hz = m == 0 ? 0.3 : m == 1 ? 1.0 : 2.0;
     const bool shoulder = j == kLeftShoulder || j == kRightShoulder;  // the heading line stays put
@@ -239,5 +241,61 @@ TEST_CASE("RecogniserConfig: invalid values are clear errors", "[eval][recognise
   c = RecogniserConfig{};
   c.percentile = 1.5;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("percentile"));
+  c = RecogniserConfig{};
+  c.hypotheses = {BodyPartMask(1u << kBodyLeftArm)};  // must start with the whole-body vote
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("hypotheses"));
+  c.hypotheses = {0u, kAllBodyParts};  // leaves nothing to vote with
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("hypothesis"));
+  c = RecogniserConfig{};
+  c.part_penalty = -1;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("part_penalty"));
   CHECK_THROWS_AS(Recogniser<>(nullptr), Error);
+}
+
+TEST_CASE("train_recogniser: the window is RecogniserConfig::window_ms (a database of another window is an error)", "[eval][recogniser]") {
+  RecogniserConfig cfg;
+  cfg.window_ms = 512;
+  MotionDatabase<HeadingFeatures> db({"idle", "walk_forward"}, HeadingFeatures(cfg.parts), 30.0);
+  for (int m = 0; m < 2; ++m) {
+    std::vector<TrackerFrame> frames;
+    for (int k = 0; k < 90; ++k) frames.push_back(synth(m, k, 0));
+    db.add_frames("m" + std::to_string(m), "s0", m, frames);
+  }
+  db.build_windows(8);  // 256 ms, not the config's 512 ms (15 frames)
+  std::vector<int> train(db.windows.size());
+  for (std::size_t w = 0; w < train.size(); ++w) train[w] = static_cast<int>(w);
+  CHECK_THROWS_WITH(train_recogniser(db, train, cfg), Catch::Contains("window_ms"));
+  cfg.window_ms = 256;
+  const RecogniserModel m = train_recogniser(db, train, cfg);
+  CHECK(m.window_frames == 8);
+}
+
+TEST_CASE("Recogniser: the part-hypothesis vote keeps the legs' motion when both arms move like another", "[eval][recogniser]") {
+  // Walking with both arms doing the run's swing: the whole-body vote alone ({0}) is pulled by
+  // the arms; the hypothesis "both arms are the performer's" votes walk over the other parts.
+  auto run = [](const RecogniserConfig& cfg, int& hc_walk_arms, int& walk, int& n) {
+    auto model = synthetic_model(cfg);
+    Recogniser<> rec(model);
+    hc_walk_arms = walk = n = 0;
+    for (int k = 0; k < 90; ++k) {
+      const Intention& it = rec.push(synth(1, k, 1, 2, 2));
+      if (k < rec.window_frames() - 1) continue;
+      ++n;
+      walk += it.motion == 1;
+      const BodyPartMask arms = BodyPartMask((1u << kBodyLeftArm) | (1u << kBodyRightArm));
+      hc_walk_arms += it.mode == Mode::HC && it.motion == 1 && (it.user_parts & arms) != 0 &&
+                      (it.user_parts & ((1u << kBodyLeftLeg) | (1u << kBodyRightLeg))) == 0;
+    }
+  };
+  RecogniserConfig whole;
+  whole.hypotheses = {0u};
+  int hc0, walk0, n0, hc1, walk1, n1;
+  run(whole, hc0, walk0, n0);
+  run(RecogniserConfig{}, hc1, walk1, n1);
+  INFO("whole-body vote: walk " << walk0 << ", HC walk + arms " << hc0 << "; hypotheses: walk " << walk1 << ", HC walk + arms " << hc1
+                                << " of " << n1);
+  CHECK(n0 == n1);
+  CHECK(walk1 >= walk0);
+  CHECK(hc1 >= hc0);
+  CHECK(hc1 >= n1 * 6 / 10);
 }

@@ -90,7 +90,7 @@ struct RecogniserConfig {
   double part_penalty = 1.0;
   /// A motion proposed by a hypothesis replaces the whole-body vote's only when its cost is lower
   /// by more than this.
-  double switch_margin = 0.0;
+  double switch_margin = 0.5;
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
   /// both arms with the head.
@@ -638,17 +638,21 @@ class Recogniser {
       // per-part distances over the search features to each motion's vote_pool nearest windows
       const int V = M.config.vote_pool;
       int slots = 0;
-      Eigen::Map<const Eigen::VectorXf> zv(zv_.data(), M.space.in_dims);
-      for (int r = 0; r < M.space.in_dims; ++r) zv_[static_cast<std::size_t>(r)] = z_[static_cast<std::size_t>(M.zv_perm[static_cast<std::size_t>(r)])];
+      const int D = M.space.in_dims;
+      for (int r = 0; r < D; ++r) zv_[static_cast<std::size_t>(r)] = z_[static_cast<std::size_t>(M.zv_perm[static_cast<std::size_t>(r)])];
       for (int c = 0; c < I; ++c)
         for (int a = 0; a < std::min(V, pool_n_[static_cast<std::size_t>(c)]); ++a, ++slots) {
           const int i = pool_i_[static_cast<std::size_t>(c * P + a)];
           slot_i_[static_cast<std::size_t>(slots)] = i;
           const float* col = M.Zv.col(i).data();
+          float* pd = slot_pd_.data() + slots * kBodyPartCount;
           for (int p = 0; p < kBodyPartCount; ++p) {
-            const int b = M.zv_begin[static_cast<std::size_t>(p)], len = M.zv_begin[static_cast<std::size_t>(p) + 1] - b;
-            slot_pd_[static_cast<std::size_t>(slots * kBodyPartCount + p)] =
-                len > 0 ? (zv.segment(b, len) - Eigen::Map<const Eigen::VectorXf>(col + b, len)).squaredNorm() : 0.0f;
+            float t = 0;
+            for (int r = M.zv_begin[static_cast<std::size_t>(p)]; r < M.zv_begin[static_cast<std::size_t>(p) + 1]; ++r) {
+              const float e = zv_[static_cast<std::size_t>(r)] - col[r];
+              t += e * e;
+            }
+            pd[p] = t;
           }
         }
       for (int h = 1; h < H; ++h) {
@@ -663,13 +667,25 @@ class Recogniser {
         hyp_motion_[static_cast<std::size_t>(h)] = f > 0 ? vote(f) : hyp_motion_[0];
       }
     }
+    // at most two motions are explained: the whole-body vote's and the other motion proposed by
+    // the most hypotheses (ties: the first in the table)
+    int other = -1, other_votes = 0;
+    for (int h = 1; h < H; ++h) {
+      const int m = hyp_motion_[static_cast<std::size_t>(h)];
+      if (m == hyp_motion_[0] || m == other) continue;
+      int c = 0;
+      for (int g = h; g < H; ++g) c += hyp_motion_[static_cast<std::size_t>(g)] == m;
+      if (c > other_votes) { other = m; other_votes = c; }
+    }
+    hyp_motion_[1 % H] = other >= 0 ? other : hyp_motion_[0];
+    const int explained = std::min(H, 2);
     // explain each proposed motion part by part: cost = sum over the parts of d_p / threshold_p,
     // a part beyond its threshold costing part_penalty instead (it is the performer's); the
     // lowest cost wins (ties: table order)
     int best = -1;
     double best_cost = std::numeric_limits<double>::infinity();
     BodyPartMask best_parts = 0;
-    for (int h = 0; h < H; ++h) {
+    for (int h = 0; h < explained; ++h) {
       const int m = hyp_motion_[static_cast<std::size_t>(h)];
       bool seen = false;
       for (int g = 0; g < h; ++g) seen = seen || hyp_motion_[static_cast<std::size_t>(g)] == m;
