@@ -150,9 +150,10 @@ RecogniserConfig part_rule_config() {
 TEST_CASE("eval: default part rule, hybrid windows from real clips give HC with the replaced part (issue 3: >= 80 %)", "[eval][real]") {
   PUPPETRY_REQUIRE_DATA(puppetry_test::cmu_dir(), "CMU clips");
   const RecogniserConfig cfg = part_rule_config();
-  long n = 0, hc = 0, nd = 0, hcd = 0;
+  long n = 0, hc = 0, nd = 0, hcd = 0, hc_host = 0;
   for (int part : {kBodyLeftArm, kBodyRightArm, kBodyLeftLeg, kBodyRightLeg}) {
     const eval::HybridScores h = eval::evaluate_hybrid(cmu(), cfg, part, 60);  // = puppetry-eval --hybrid 60
+    hc_host += h.host_hc_with_part;
     WARN(body_part_name(part) << " (part rule): HC with that part " << 100 * h.hc_share() << " % of " << h.windows << ", distinct "
          << 100 * h.distinct_hc_share() << " % of " << h.distinct << ", DM " << 100.0 * h.dm / std::max(1L, h.windows) << " %");
     n += h.windows;
@@ -163,9 +164,13 @@ TEST_CASE("eval: default part rule, hybrid windows from real clips give HC with 
   REQUIRE(nd > 0);
   WARN("part rule: HC with the replaced part " << 100.0 * hc / n << " % of " << n << " hybrids, " << 100.0 * hcd / nd << " % of " << nd
        << " distinct ones");
-  // measured 83.3 % of 288 / 86.1 % of 266 distinct (README "DM and HC on real data"); floors a small margin below
+  // measured with the part-hypothesis vote (issue 12): 82.3 % of 288 / 85.0 % of 266 distinct, the
+  // host's motion in 92.4 % of the HC-with-part windows (whole-body vote: 83.3 / 86.1 / 88.8 %);
+  // issue 12's target (90 % / 95 %) is not reached: the floors are under the measured figures
   CHECK(double(hc) / n >= 0.80);
   CHECK(double(hcd) / nd >= 0.83);
+  WARN("host motion among HC with the part: " << 100.0 * hc_host / std::max(1L, hc) << " %");
+  CHECK(double(hc_host) / std::max(1L, hc) >= 0.90);
 }
 
 TEST_CASE("eval: default part rule, DM rare on database motions, DM or HC on most windows of motions outside the database", "[eval][real]") {
@@ -182,11 +187,11 @@ TEST_CASE("eval: default part rule, DM rare on database motions, DM or HC on mos
   WARN("part rule, subject-LOO: DM " << 100 * s.dm_share() << " %, DM or HC " << 100 * pos << " % on database motions; DM or HC "
        << 100 * other << " % of " << s.other_rows << " other:... row windows, " << 100 * neg << " % of " << s.negatives
        << " `other`-segment windows; trained-class accuracy " << 100 * s.trained_accuracy() << " %");
-  CHECK(s.dm_share() < 0.05);            // measured 3.9 %
-  CHECK(other > 0.80);        // measured 88.2 %
-  CHECK(pos < 0.28);                     // measured 25.2 % (whole-window rule: 30.9 %)
+  CHECK(s.dm_share() < 0.05);            // measured 3.2 % (whole-body vote: 3.9 %)
+  CHECK(other > 0.80);                   // measured 87.1 % (DM 3.7 + HC 83.4; whole-body vote 88.2 %)
+  CHECK(pos < 0.28);                     // measured 24.7 % (whole-window rule: 30.9 %)
   CHECK(neg > pos);
-  CHECK(s.trained_accuracy() >= 0.90);   // measured 91.3 %
+  CHECK(s.trained_accuracy() >= 0.913);  // measured 91.7 % (whole-body vote: 91.3 %, issue 12: not lower)
 }
 
 TEST_CASE("eval: --train A --test B with two different index files", "[eval][real]") {

@@ -1,7 +1,8 @@
 // puppetry — Recogniser: the data-driven default intention recogniser (paper Sect. 4.4 / Eq. 5
 // re-read per DESIGN.md item 6): k nearest windows of the whole database in a compact
-// standardised feature space, class-balanced voting for the motion, and DM / HC / MC decided
-// per body part against thresholds calibrated on the training windows themselves.
+// standardised feature space, class-balanced voting for the motion under a table of
+// part hypotheses (the paper's powerset idea, Sect. 4.3), and DM / HC / MC decided per body part
+// against thresholds calibrated on the training windows themselves (docs/recognition.md).
 #pragma once
 
 #include <puppetry/core/body_parts.hpp>
@@ -74,14 +75,16 @@ struct RecogniserConfig {
   /// velocities and speeds in n consecutive sub-windows, standardised like the search features,
   /// no PCA), so a limb's phase within the window counts; the motion search keeps `parts`.
   int part_subwindows = 5;
-  /// Part-hypothesis vote (issue 12, after the paper's powerset of body parts, Sect. 4.3): each
-  /// entry is a hypothesis "these body parts are the performer's". Hypothesis 0 must be the empty
-  /// set: its motion is the whole-body k-NN vote. For every other hypothesis H the motion is
-  /// voted by the k nearest windows over the dimensions of the parts *not* in H (among each
-  /// motion's `vote_pool` nearest windows); every proposed motion is then explained part by part
-  /// (the part rule above) and the one leaving the fewest parts beyond their thresholds wins
-  /// (ties: the earlier hypothesis of the table). DM when every proposed motion has
-  /// `dm_out_parts` parts beyond their DM thresholds. {0} alone = the whole-body vote only.
+  /// Part-hypothesis vote (issue 12, after the paper's powerset of body parts, Sect. 4.3; the
+  /// rule and its measurements: docs/recognition.md). Each entry is a hypothesis "these body parts
+  /// are the performer's"; entry 0 must be the empty set: its motion is the whole-body k-NN vote.
+  /// For every other hypothesis H the motion is voted (class-balanced, k nearest) over the
+  /// dimensions of the parts *not* in H, among each motion's `vote_pool` nearest windows. Two
+  /// motions are then explained part by part (the part rule above): the whole-body vote's and the
+  /// other motion proposed by the most hypotheses. Cost of an explanation = sum over the six parts
+  /// of d_p / HC threshold_p, a part beyond its threshold costing `part_penalty` (it is the
+  /// performer's); the hypotheses' motion pays `switch_margin` on top. Lowest cost wins; DM when
+  /// both have `dm_out_parts` parts beyond their DM thresholds. {0} alone = the whole-body vote.
   std::vector<BodyPartMask> hypotheses = default_hypotheses();
   /// Per motion, the nearest windows (whole-body search features) the hypotheses vote among.
   int vote_pool = 16;
