@@ -196,9 +196,10 @@ struct RecogniserModel {
   const float* part_z(int i) const { return separate_part_features() ? Zp.col(i).data() : Z.col(i).data(); }
   /// Candidates the per-part distances are taken over: the motion's `pool_size()` nearest windows.
   int pool_size() const { return std::max(config.part_candidates, config.part_pool); }
-  /// Per motion, the nearest windows the runtime keeps: the part rule's pool, the hypotheses'
-  /// vote pool and at least k (so that the whole-body k-NN is the merge of the motions' pools).
-  int motion_pool() const { return std::max({pool_size(), config.vote_pool, config.k}); }
+  /// Per motion, the nearest windows the runtime keeps for the votes: the hypotheses' vote pool
+  /// and at least k (so that the whole-body k-NN is the merge of the motions' pools). The part
+  /// rule's pool_size() nearest are searched for the (at most two) motions explained.
+  int motion_pool() const { return std::max(config.vote_pool, config.k); }
 
   /// Per-part distances of standardised z to the candidate columns cand[0..n) (ascending
   /// whole-window distance) by the configured rule into out[kBodyPartCount]: with part_pool = 0
@@ -549,6 +550,8 @@ class Recogniser {
     slot_pd_.resize(static_cast<std::size_t>(I * model_->config.vote_pool * kBodyPartCount));
     zv_.resize(static_cast<std::size_t>(D));
     hyp_motion_.resize(model_->config.hypotheses.size());
+    expl_i_.resize(static_cast<std::size_t>(2 * model_->pool_size()));
+    expl_d_.resize(static_cast<std::size_t>(model_->pool_size()));
     votes_.resize(static_cast<std::size_t>(model_->motion_count()));
     last_good_.fill(Eigen::Vector3d::Zero());
     ever_good_.fill(false);
@@ -693,11 +696,13 @@ class Recogniser {
       bool seen = false;
       for (int g = 0; g < h; ++g) seen = seen || hyp_motion_[static_cast<std::size_t>(g)] == m;
       if (seen) continue;
-      const int kc = std::min(M.pool_size(), pool_n_[static_cast<std::size_t>(m)]);
+      if (pool_n_[static_cast<std::size_t>(m)] == 0) continue;
+      int* cand = expl_i_.data() + h * M.pool_size();
+      const int kc = search_.knn(y_.data(), M.pool_size(), M.class_begin[m], M.class_end[m], cand, expl_d_.data());
       if (kc == 0) continue;
       BodyPartMask parts = 0;
       int dm_count = 0;
-      classify_parts(m, pool_i_.data() + m * P, kc, parts, dm_count);
+      classify_parts(m, cand, kc, parts, dm_count);
       if (dm_count >= M.config.dm_out_parts) continue;
       double cost = 0;
       for (int p = 0; p < kBodyPartCount; ++p)
@@ -721,7 +726,7 @@ class Recogniser {
     }
     std::copy(best_distance_, best_distance_ + kBodyPartCount, part_distance_);
     const int motion = best;
-    const int nearest = pool_i_[static_cast<std::size_t>(motion * P)];
+    const int nearest = pool_i_[static_cast<std::size_t>(motion * P)];  // the motion's nearest window
     out.motion = motion;
     out.clip = M.clip[nearest];
     out.clip_time = M.time[nearest];
@@ -812,6 +817,8 @@ class Recogniser {
   std::vector<double> scratch_;   // part_distances_to
   std::vector<int> pool_i_, pool_n_, slot_i_, hyp_motion_;  // per motion pools, vote slots, proposed motions
   std::vector<float> pool_d_, slot_pd_, zv_;
+  std::vector<int> expl_i_;       // the explained motions' part-rule candidates
+  std::vector<float> expl_d_;
   std::vector<double> rawp_;      // part features (part_subwindows > 1)
   std::vector<float> zp_, zp_tmp_;
   std::vector<double> votes_;
