@@ -1,7 +1,8 @@
 // puppetry — Recogniser: the data-driven default intention recogniser (paper Sect. 4.4 / Eq. 5
 // re-read per DESIGN.md item 6): k nearest windows of the whole database in a compact
-// standardised feature space, class-balanced voting for the motion, and DM / HC / MC decided
-// per body part against thresholds calibrated on the training windows themselves.
+// standardised feature space, class-balanced voting for the motion under a table of
+// part hypotheses (the paper's powerset idea, Sect. 4.3), and DM / HC / MC decided per body part
+// against thresholds calibrated on the training windows themselves (docs/recognition.md).
 #pragma once
 
 #include <puppetry/core/body_parts.hpp>
@@ -74,14 +75,16 @@ struct RecogniserConfig {
   /// velocities and speeds in n consecutive sub-windows, standardised like the search features,
   /// no PCA), so a limb's phase within the window counts; the motion search keeps `parts`.
   int part_subwindows = 5;
-  /// Part-hypothesis vote (issue 12, after the paper's powerset of body parts, Sect. 4.3): each
-  /// entry is a hypothesis "these body parts are the performer's". Hypothesis 0 must be the empty
-  /// set: its motion is the whole-body k-NN vote. For every other hypothesis H the motion is
-  /// voted by the k nearest windows over the dimensions of the parts *not* in H (among each
-  /// motion's `vote_pool` nearest windows); every proposed motion is then explained part by part
-  /// (the part rule above) and the one leaving the fewest parts beyond their thresholds wins
-  /// (ties: the earlier hypothesis of the table). DM when every proposed motion has
-  /// `dm_out_parts` parts beyond their DM thresholds. {0} alone = the whole-body vote only.
+  /// Part-hypothesis vote (issue 12, after the paper's powerset of body parts, Sect. 4.3; the
+  /// rule and its measurements: docs/recognition.md). Each entry is a hypothesis "these body parts
+  /// are the performer's"; entry 0 must be the empty set: its motion is the whole-body k-NN vote.
+  /// For every other hypothesis H the motion is voted (class-balanced, k nearest) over the
+  /// dimensions of the parts *not* in H, among each motion's `vote_pool` nearest windows. Two
+  /// motions are then explained part by part (the part rule above): the whole-body vote's and the
+  /// other motion proposed by the most hypotheses. Cost of an explanation = sum over the six parts
+  /// of d_p / HC threshold_p, a part beyond its threshold costing `part_penalty` (it is the
+  /// performer's); the hypotheses' motion pays `switch_margin` on top. Lowest cost wins; DM when
+  /// both have `dm_out_parts` parts beyond their DM thresholds. {0} alone = the whole-body vote.
   std::vector<BodyPartMask> hypotheses = default_hypotheses();
   /// Per motion, the nearest windows (whole-body search features) the hypotheses vote among.
   int vote_pool = 16;
@@ -90,7 +93,7 @@ struct RecogniserConfig {
   double part_penalty = 1.0;
   /// A motion proposed by a hypothesis replaces the whole-body vote's only when its cost is lower
   /// by more than this.
-  double switch_margin = 0.0;
+  double switch_margin = 0.5;
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
   /// both arms with the head.
@@ -193,9 +196,10 @@ struct RecogniserModel {
   const float* part_z(int i) const { return separate_part_features() ? Zp.col(i).data() : Z.col(i).data(); }
   /// Candidates the per-part distances are taken over: the motion's `pool_size()` nearest windows.
   int pool_size() const { return std::max(config.part_candidates, config.part_pool); }
-  /// Per motion, the nearest windows the runtime keeps: the part rule's pool, the hypotheses'
-  /// vote pool and at least k (so that the whole-body k-NN is the merge of the motions' pools).
-  int motion_pool() const { return std::max({pool_size(), config.vote_pool, config.k}); }
+  /// Per motion, the nearest windows the runtime keeps for the votes: the hypotheses' vote pool
+  /// and at least k (so that the whole-body k-NN is the merge of the motions' pools). The part
+  /// rule's pool_size() nearest are searched for the (at most two) motions explained.
+  int motion_pool() const { return std::max(config.vote_pool, config.k); }
 
   /// Per-part distances of standardised z to the candidate columns cand[0..n) (ascending
   /// whole-window distance) by the configured rule into out[kBodyPartCount]: with part_pool = 0
@@ -546,6 +550,8 @@ class Recogniser {
     slot_pd_.resize(static_cast<std::size_t>(I * model_->config.vote_pool * kBodyPartCount));
     zv_.resize(static_cast<std::size_t>(D));
     hyp_motion_.resize(model_->config.hypotheses.size());
+    expl_i_.resize(static_cast<std::size_t>(2 * model_->pool_size()));
+    expl_d_.resize(static_cast<std::size_t>(model_->pool_size()));
     votes_.resize(static_cast<std::size_t>(model_->motion_count()));
     last_good_.fill(Eigen::Vector3d::Zero());
     ever_good_.fill(false);
@@ -638,17 +644,21 @@ class Recogniser {
       // per-part distances over the search features to each motion's vote_pool nearest windows
       const int V = M.config.vote_pool;
       int slots = 0;
-      Eigen::Map<const Eigen::VectorXf> zv(zv_.data(), M.space.in_dims);
-      for (int r = 0; r < M.space.in_dims; ++r) zv_[static_cast<std::size_t>(r)] = z_[static_cast<std::size_t>(M.zv_perm[static_cast<std::size_t>(r)])];
+      const int D = M.space.in_dims;
+      for (int r = 0; r < D; ++r) zv_[static_cast<std::size_t>(r)] = z_[static_cast<std::size_t>(M.zv_perm[static_cast<std::size_t>(r)])];
       for (int c = 0; c < I; ++c)
         for (int a = 0; a < std::min(V, pool_n_[static_cast<std::size_t>(c)]); ++a, ++slots) {
           const int i = pool_i_[static_cast<std::size_t>(c * P + a)];
           slot_i_[static_cast<std::size_t>(slots)] = i;
           const float* col = M.Zv.col(i).data();
+          float* pd = slot_pd_.data() + slots * kBodyPartCount;
           for (int p = 0; p < kBodyPartCount; ++p) {
-            const int b = M.zv_begin[static_cast<std::size_t>(p)], len = M.zv_begin[static_cast<std::size_t>(p) + 1] - b;
-            slot_pd_[static_cast<std::size_t>(slots * kBodyPartCount + p)] =
-                len > 0 ? (zv.segment(b, len) - Eigen::Map<const Eigen::VectorXf>(col + b, len)).squaredNorm() : 0.0f;
+            float t = 0;
+            for (int r = M.zv_begin[static_cast<std::size_t>(p)]; r < M.zv_begin[static_cast<std::size_t>(p) + 1]; ++r) {
+              const float e = zv_[static_cast<std::size_t>(r)] - col[r];
+              t += e * e;
+            }
+            pd[p] = t;
           }
         }
       for (int h = 1; h < H; ++h) {
@@ -663,22 +673,36 @@ class Recogniser {
         hyp_motion_[static_cast<std::size_t>(h)] = f > 0 ? vote(f) : hyp_motion_[0];
       }
     }
+    // at most two motions are explained: the whole-body vote's and the other motion proposed by
+    // the most hypotheses (ties: the first in the table)
+    int other = -1, other_votes = 0;
+    for (int h = 1; h < H; ++h) {
+      const int m = hyp_motion_[static_cast<std::size_t>(h)];
+      if (m == hyp_motion_[0] || m == other) continue;
+      int c = 0;
+      for (int g = h; g < H; ++g) c += hyp_motion_[static_cast<std::size_t>(g)] == m;
+      if (c > other_votes) { other = m; other_votes = c; }
+    }
+    hyp_motion_[1 % H] = other >= 0 ? other : hyp_motion_[0];
+    const int explained = std::min(H, 2);
     // explain each proposed motion part by part: cost = sum over the parts of d_p / threshold_p,
     // a part beyond its threshold costing part_penalty instead (it is the performer's); the
     // lowest cost wins (ties: table order)
     int best = -1;
     double best_cost = std::numeric_limits<double>::infinity();
     BodyPartMask best_parts = 0;
-    for (int h = 0; h < H; ++h) {
+    for (int h = 0; h < explained; ++h) {
       const int m = hyp_motion_[static_cast<std::size_t>(h)];
       bool seen = false;
       for (int g = 0; g < h; ++g) seen = seen || hyp_motion_[static_cast<std::size_t>(g)] == m;
       if (seen) continue;
-      const int kc = std::min(M.pool_size(), pool_n_[static_cast<std::size_t>(m)]);
+      if (pool_n_[static_cast<std::size_t>(m)] == 0) continue;
+      int* cand = expl_i_.data() + h * M.pool_size();
+      const int kc = search_.knn(y_.data(), M.pool_size(), M.class_begin[m], M.class_end[m], cand, expl_d_.data());
       if (kc == 0) continue;
       BodyPartMask parts = 0;
       int dm_count = 0;
-      classify_parts(m, pool_i_.data() + m * P, kc, parts, dm_count);
+      classify_parts(m, cand, kc, parts, dm_count);
       if (dm_count >= M.config.dm_out_parts) continue;
       double cost = 0;
       for (int p = 0; p < kBodyPartCount; ++p)
@@ -702,7 +726,7 @@ class Recogniser {
     }
     std::copy(best_distance_, best_distance_ + kBodyPartCount, part_distance_);
     const int motion = best;
-    const int nearest = pool_i_[static_cast<std::size_t>(motion * P)];
+    const int nearest = pool_i_[static_cast<std::size_t>(motion * P)];  // the motion's nearest window
     out.motion = motion;
     out.clip = M.clip[nearest];
     out.clip_time = M.time[nearest];
@@ -793,6 +817,8 @@ class Recogniser {
   std::vector<double> scratch_;   // part_distances_to
   std::vector<int> pool_i_, pool_n_, slot_i_, hyp_motion_;  // per motion pools, vote slots, proposed motions
   std::vector<float> pool_d_, slot_pd_, zv_;
+  std::vector<int> expl_i_;       // the explained motions' part-rule candidates
+  std::vector<float> expl_d_;
   std::vector<double> rawp_;      // part features (part_subwindows > 1)
   std::vector<float> zp_, zp_tmp_;
   std::vector<double> votes_;
