@@ -20,6 +20,7 @@ const char* kUsage =
     "            --no-standing-examples --no-performer-thresholds --no-hysteresis\n"
     "  --tracker-model        simulated tracker copies of the CMU clips in training, thresholds calibrated on them\n"
     "  --tracker-copies N     copies per clip [1]; --tracker-noise F noise x F [1]; --tracker-tilt DEG [2]\n"
+    "  --no-tracker-joints    tracker model without the joint definitions (persons' mean standing pose)\n"
     "  --percentile Q         per-part threshold quantile on the tracker windows [0.99]\n"
     "  --slack S              per-part threshold factor [1]\n"
     "  --off S                hysteresis: seconds back within threshold before the clip drives a part [0.6]\n"
@@ -111,6 +112,7 @@ int main(int argc, char** argv) {
       else if (o == "--no-performer-thresholds") opt.performer_thresholds = false;
       else if (o == "--no-hysteresis") opt.hysteresis.enabled = false;
       else if (o == "--tracker-model") opt.tracker_model = true;
+      else if (o == "--no-tracker-joints") opt.tracker_joints = false;
       else if (o == "--tracker-copies") opt.tracker_copies.copies = static_cast<int>(num(o, val()));
       else if (o == "--tracker-noise") opt.tracker.noise_scale = num(o, val());
       else if (o == "--tracker-tilt") opt.tracker.tilt_sd_deg = num(o, val());

@@ -45,6 +45,7 @@ struct KinectEvalOptions {
   bool tracker_model = false;     ///< simulated tracker copies of the CMU clips in training (tracker_model.hpp)
   TrackerModel tracker;
   TrackerCopyOptions tracker_copies;
+  bool tracker_joints = true;     ///< with tracker_model: the copies' joints mapped onto the training persons' mean standing pose
   double threshold_percentile = 0.99;
   double threshold_slack = 1.0;
   PartHysteresisOptions hysteresis;  // on 0.3 s, off 0.6 s
@@ -146,15 +147,30 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
   const int run_lo = cmu.motion_index("run_forward"), run_hi = cmu.motion_index("run_left");
   const int walk_lo = cmu.motion_index("walk_forward"), walk_hi = cmu.motion_index("walk_left");
   const int idle_m = cmu.motion_index("idle");
-  MotionDatabase<HeadingFeatures> base = cmu;
-  std::vector<int> tracker_clips;
-  if (opt.tracker_model) tracker_clips = add_tracker_copies(base, opt.tracker, opt.tracker_copies);
+  std::map<std::string, PersonCalibration> standing_pose;  // persons' standing proportions (tracker model joints)
+  if (opt.tracker_model && opt.tracker_joints) {
+    CalibrationOptions cp = co;
+    cp.proportions = true;
+    standing_pose = calibrate_persons(set, &idle, cp);
+  }
   for (const auto& subject : set.subjects()) {
     if (!opt.only_subjects.empty() &&
         std::find(opt.only_subjects.begin(), opt.only_subjects.end(), subject) == opt.only_subjects.end())
       continue;
     if (opt.progress) std::fprintf(stderr, "\rfold %s   ", subject.c_str());
-    MotionDatabase<HeadingFeatures> db = base;
+    MotionDatabase<HeadingFeatures> db = cmu;
+    std::vector<int> tracker_clips;
+    if (opt.tracker_model) {
+      TrackerModel tm = opt.tracker;
+      if (opt.tracker_joints) {
+        std::vector<BodyProportions> others;  // the training persons only
+        for (const auto& r : set.recordings)
+          if (r.subject != subject && standing_pose.count(r.person) && standing_pose[r.person].calibration.has_proportions)
+            others.push_back(standing_pose[r.person].calibration.performer);
+        tm.joint_definitions = tracker_joint_definitions(idle, mean_proportions(others));
+      }
+      tracker_clips = add_tracker_copies(db, tm, opt.tracker_copies);
+    }
     std::vector<std::uint8_t> perf(db.clips.size(), 0);
     for (int c : tracker_clips) perf[static_cast<std::size_t>(c)] = 1;
     if (opt.examples) {

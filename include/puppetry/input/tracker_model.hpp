@@ -6,6 +6,11 @@
 // docs/tracker-model.md).
 //
 // One simulated copy of a clip (simulate_tracker), each defect from its own seeded stream:
+//   joints   (optional, `joint_definitions`) the tracker's joint definitions: the clip's
+//            standing pose mapped onto the tracker's mean standing pose (trunk joint offsets in
+//            the heading frame, limb segment length ratios: PerformerCalibration::apply from
+//            the database's idle pose to the tracker's; tracker_joint_definitions()), so the
+//            copy's neck, shoulders and hips sit where a Kinect puts them;
 //   size     the whole body scaled about the floor point under the root by s ~ N(1, height_sd)
 //            (clamped to +-2.5 sd): adults of different heights;
 //   bones    every limb segment (upper arm, forearm, thigh, shank; left and right alike) and the
@@ -59,6 +64,8 @@ struct TrackerModel {
   double dropout_rate = 0.0;   ///< spans per limb joint per second
   double dropout_duration = 0.2;
   double noise_scale = 1.0;    ///< multiplies joint_noise (ablation)
+  /// The tracker's joint definitions (tracker_joint_definitions()); has_proportions false: none.
+  PerformerCalibration joint_definitions;
 
   TrackerModel() {
     // puppetry-tracker-noise (docs/tracker-model.md): UTKinect standing frames + MSR Action3D
@@ -77,6 +84,45 @@ struct TrackerModel {
     }
   }
 };
+
+/// The mapping from the database's mean idle pose onto a tracker's mean standing pose (both
+/// BodyProportions, after tilt correction), for TrackerModel::joint_definitions. Offline.
+inline PerformerCalibration tracker_joint_definitions(const BodyProportions& database_idle, const BodyProportions& tracker_standing) {
+  PerformerCalibration c;
+  if (!database_idle.valid() || !tracker_standing.valid()) return c;
+  c.performer = database_idle;
+  c.database = tracker_standing;
+  for (int j = 0; j < kTrackerJointCount; ++j) {
+    if (tracker_joint_parent(j) < 0) continue;
+    if (detail::trunk_joint(j)) c.delta[static_cast<std::size_t>(j)] = tracker_standing.offset[static_cast<std::size_t>(j)] - database_idle.offset[static_cast<std::size_t>(j)];
+    else c.ratio[static_cast<std::size_t>(j)] = database_idle.length[static_cast<std::size_t>(j)] > 1e-6 ? tracker_standing.length[static_cast<std::size_t>(j)] / database_idle.length[static_cast<std::size_t>(j)] : 1.0;
+  }
+  c.has_proportions = true;
+  return c;
+}
+
+/// The mean of several BodyProportions (persons' standing poses), weighting each person alike.
+inline BodyProportions mean_proportions(const std::vector<BodyProportions>& v) {
+  BodyProportions m;
+  int n = 0;
+  for (const auto& b : v) {
+    if (!b.valid()) continue;
+    for (int j = 0; j < kTrackerJointCount; ++j) {
+      m.offset[static_cast<std::size_t>(j)] += b.offset[static_cast<std::size_t>(j)];
+      m.length[static_cast<std::size_t>(j)] += b.length[static_cast<std::size_t>(j)];
+    }
+    m.height += b.height;
+    ++n;
+  }
+  if (n == 0) return BodyProportions{};
+  for (int j = 0; j < kTrackerJointCount; ++j) {
+    m.offset[static_cast<std::size_t>(j)] /= n;
+    m.length[static_cast<std::size_t>(j)] /= n;
+  }
+  m.height /= n;
+  m.frames = n;
+  return m;
+}
 
 namespace detail {
 /// The limb segment group of joint j (its bone from the parent), -1 for trunk joints: the same
@@ -120,12 +166,14 @@ inline std::vector<TrackerFrame> simulate_tracker(const std::vector<TrackerFrame
     TrackerFrame& f = out[k];
     f = in;
     if (in.joint_count < kTrackerJointCount) continue;
+    TrackerFrame src = in;
+    if (model.joint_definitions.has_proportions) model.joint_definitions.apply(src);
     // bones: rebuild the chain from the root
     for (int j : detail::tracker_chain_order()) {
       const int p = tracker_joint_parent(j);
       if (p < 0) continue;
       const int g = detail::bone_group(j);
-      const Eigen::Vector3d v = in.position[j] - in.position[p];
+      const Eigen::Vector3d v = src.position[j] - src.position[p];
       f.position[j] = f.position[p] + (g >= 0 ? bone[g] : 1.0) * v;
     }
     // size and tilt about the floor point under the root
