@@ -37,6 +37,14 @@ struct Labels {
   }
 };
 
+/// The puppet's model of the shipped demo (as scripts/run-demo.sh: INDEX.tsv + the mimicry take).
+puppet::Database demo_model(const std::string& demo) {
+  puppet::ModelFiles files;
+  files.index_path = demo + "INDEX.tsv";
+  files.mimicry = {demo + "mimicry.jsonl"};
+  return puppet::load_model(files, true);
+}
+
 double agreement(const Labels& l, const std::string& truth) {
   const puppet::Summary s = puppet::summarise(l.run, truth);
   return s.scored ? double(s.agree) / s.scored : 0.0;
@@ -47,20 +55,15 @@ double agreement(const Labels& l, const std::string& truth) {
 TEST_CASE("the demo performer rendered at 90 Hz (advance) with 30 Hz tracker frames (update) agrees as at 30 Hz",
           "[puppet][render_rate]") {
   const std::string demo = PUPPETRY_SOURCE_DIR "/data/demo/";
-  const RecogniserConfig cfg = puppet::puppet_config(true);
-  const auto db = puppet::load_database(demo + "INDEX.tsv", cfg, false);
-  puppet::add_mimicry_examples(*db, demo + "mimicry.jsonl", demo + "mimicry.tsv");
-  puppet::build_windows(*db, cfg);
-  const auto model = puppet::train_default(*db, cfg);
+  const puppet::Database db = demo_model(demo);
   const puppet::Performance perf = puppet::load_recording(demo + "performer.jsonl");
   REQUIRE(perf.frames.size() == 1530);
   REQUIRE_FALSE(perf.truth_path.empty());
-  const std::vector<std::string> names = puppet::motion_names();
+  const std::vector<std::string> names = db.model->motions;
   auto controller = [&](bool smooth = false) {
-    ControllerOptions o = puppet::Puppet<puppet::DefaultRecogniser>::options();
+    ControllerOptions o = db.model->controller_options();
     o.smooth_tracker = smooth;
-    return Controller<puppet::DefaultRecogniser>(db->character, db->library,
-                                                 puppet::DefaultRecogniser{Recogniser<>(model), &db->pieces, {}}, o);
+    return Controller<PuppetRecogniser>(db.model->character, db.model->library, db.model->recogniser(), o);
   };
   Labels at30, at90, old90, smooth90;
   {  // 30 Hz: update(frame, dt) per tracker frame, as the demo (puppet::Puppet::step)
@@ -121,12 +124,8 @@ TEST_CASE("ControllerOptions::smooth_tracker on real Kinect recordings: the char
   const auto dir = puppetry_test::kinect_dir() / "utkinect_action3d";
   PUPPETRY_REQUIRE_DATA(dir, "UTKinect-Action3D recordings");
   const std::string demo = PUPPETRY_SOURCE_DIR "/data/demo/";
-  const RecogniserConfig cfg = puppet::puppet_config(true);
-  const auto db = puppet::load_database(demo + "INDEX.tsv", cfg, false);
-  puppet::add_mimicry_examples(*db, demo + "mimicry.jsonl", demo + "mimicry.tsv");
-  puppet::build_windows(*db, cfg);
-  const auto model = puppet::train_default(*db, cfg);
-  const int n = db->character.size();
+  const puppet::Database db = demo_model(demo);
+  const int n = db.character().size();
   double sum[2] = {0, 0};
   long count[2] = {0, 0};
   for (const char* file : {"joints_s01_e01.txt", "joints_s05_e01.txt", "joints_s07_e01.txt"}) {
@@ -146,10 +145,9 @@ TEST_CASE("ControllerOptions::smooth_tracker on real Kinect recordings: the char
       still[k] = ok;
     }
     for (int smooth = 0; smooth < 2; ++smooth) {
-      ControllerOptions o = puppet::Puppet<puppet::DefaultRecogniser>::options();
+      ControllerOptions o = db.model->controller_options();
       o.smooth_tracker = smooth != 0;
-      Controller<puppet::DefaultRecogniser> c(db->character, db->library,
-                                              puppet::DefaultRecogniser{Recogniser<>(model), &db->pieces, {}}, o);
+      Controller<PuppetRecogniser> c(db.model->character, db.model->library, db.model->recogniser(), o);
       std::vector<std::vector<Eigen::Vector3d>> p(m);
       std::vector<char> dm(m, 0);
       for (std::size_t k = 0; k < m; ++k) {
