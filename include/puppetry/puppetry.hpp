@@ -5,10 +5,13 @@
 #pragma once
 
 // core model
+#include <puppetry/core/azure_kinect.hpp>
 #include <puppetry/core/body_parts.hpp>
 #include <puppetry/core/clip.hpp>
+#include <puppetry/core/humanoid.hpp>
 #include <puppetry/core/intention.hpp>
 #include <puppetry/core/joint_map.hpp>
+#include <puppetry/core/mediapipe_pose.hpp>
 #include <puppetry/core/pose.hpp>
 #include <puppetry/core/skeleton.hpp>
 #include <puppetry/core/tracker_frame.hpp>
@@ -18,6 +21,7 @@
 #include <puppetry/input/performer_space.hpp>
 #include <puppetry/input/skeleton_source.hpp>
 #include <puppetry/input/tracker_filter.hpp>
+#include <puppetry/input/tracker_model.hpp>
 #include <puppetry/input/tracker_normaliser.hpp>
 
 // recognition: the default data-driven recogniser
@@ -45,12 +49,16 @@
 
 // control: retargeting, clip player, composer, action controller
 #include <puppetry/control/action_controller.hpp>
+#include <puppetry/control/character_events.hpp>
+#include <puppetry/control/character_output.hpp>
 #include <puppetry/control/clip_player.hpp>
 #include <puppetry/control/composer.hpp>
 #include <puppetry/control/controller.hpp>
 #include <puppetry/control/environment.hpp>
+#include <puppetry/control/joint_array.hpp>
 #include <puppetry/control/object_behaviour.hpp>
 #include <puppetry/control/retarget.hpp>
+#include <puppetry/control/rig_binding.hpp>
 #include <puppetry/control/two_bone_ik.hpp>
 
 // version and the extension points (traits + static_asserts on the shipped types)
@@ -62,4 +70,5 @@
 #include <puppetry/build/performer_take.hpp>
 #include <puppetry/build/puppet_config.hpp>
 #include <puppetry/build/puppet_model.hpp>
+#include <puppetry/build/puppet_motions.hpp>
 #include <puppetry/build/puppet_sources.hpp>
