@@ -1,0 +1,28 @@
+# The README's embedding snippet is examples/tutorials/embed.cpp as written (from its first
+# #include on): the program ctest builds and runs is the code a newcomer reads.
+# cmake -DREADME=README.md -DEMBED=examples/tutorials/embed.cpp -P check_readme.cmake
+file(READ ${README} readme)
+file(READ ${EMBED} embed)
+string(FIND "${readme}" "<!-- snippet: embed" at)
+if(at LESS 0)
+  message(FATAL_ERROR "${README}: no '<!-- snippet: embed' marker")
+endif()
+string(SUBSTRING "${readme}" ${at} -1 rest)
+string(FIND "${rest}" "```cpp\n" open)
+if(open LESS 0)
+  message(FATAL_ERROR "${README}: no ```cpp block after the snippet marker")
+endif()
+math(EXPR open "${open} + 7")
+string(SUBSTRING "${rest}" ${open} -1 rest)
+string(FIND "${rest}" "```" close)
+string(SUBSTRING "${rest}" 0 ${close} snippet)
+string(FIND "${embed}" "#include" first)
+string(SUBSTRING "${embed}" ${first} -1 code)
+if(NOT snippet STREQUAL code)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_snippet.cpp "${snippet}")
+  message(FATAL_ERROR "the README's embedding snippet differs from ${EMBED} (from its first #include); "
+                      "the README's is in ${CMAKE_CURRENT_BINARY_DIR}/readme_snippet.cpp: copy embed.cpp into README.md")
+endif()
+string(REGEX MATCHALL "\n" lines "${code}")
+list(LENGTH lines n)
+message(STATUS "README snippet = ${EMBED}: ${n} lines")
