@@ -130,11 +130,15 @@ TEST_CASE("mediapipe: the map's 15 joints sit where the CMU map puts them (same 
     mp.apply(lm.data(), nullptr, 0.0, b);
     for (int j = 0; j < kTrackerJointCount; ++j) worst[j] = std::max(worst[j], (a.position[j] - b.position[j]).norm());
   }
+  std::string text;
+  for (int j = 0; j < kTrackerJointCount; ++j) text += std::string(" ") + tracker_joint_name(j) + " " + std::to_string(worst[j]);
+  WARN("mediapipe map vs cmu map, worst distance per joint (m):" << text);
   for (int j = 0; j < kTrackerJointCount; ++j) {
     INFO(tracker_joint_name(j) << ": " << worst[j] << " m");
     // shoulders, elbows, hips, knees, feet, head are the same points; neck, torso, hands are
-    // means of neighbouring landmarks (measured: <= 0.08 m on the synthetic skeleton)
-    CHECK(worst[j] < 0.10);
+    // means of neighbouring landmarks (measured on the synthetic skeleton: neck 0.030 m, torso
+    // 0.020 m, hands 0.015 m)
+    CHECK(worst[j] < 0.05);
     if (j == kHead || j == kLeftShoulder || j == kLeftElbow || j == kLeftHip || j == kLeftKnee || j == kLeftFoot)
       CHECK(worst[j] < 1e-9);
   }
