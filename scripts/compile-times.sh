@@ -24,15 +24,19 @@ measure() {  # label, then the compiler arguments
   /usr/bin/time -f "%U %S %M" -o "$OUT/time" "$CXX" "${FLAGS[@]}" "$@"
   t1=$(date +%s.%N)
   read -r u s m < "$OUT/time"
-  printf '%-58s wall %6.1f s  cpu %6.1f s  max RSS %5d MB\n' "$label" "$(echo "$t1 - $t0" | bc)" \
-    "$(echo "$u + $s" | bc)" "$((m / 1024))"
+  c=$(echo "$u + $s" | bc)
+  printf '%-58s wall %6.1f s  cpu %6.1f s  max RSS %5d MB\n' "$label" "$(echo "$t1 - $t0" | bc)" "$c" "$((m / 1024))"
+  LAST_CPU=$c
 }
 
 echo "compiler: $("$CXX" --version | head -1); $(nproc) cores"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 measure "(a) drive a character, linking puppetry::compiled" -DPUPPETRY_COMPILED=1 -c "$TU" -o "$OUT/a.o"
 measure "    same TU without the compiled unit" -c "$TU" -o "$OUT/a0.o"
+total=0
 for src in "$ROOT"/src/*.cpp; do
   measure "(b) compiled unit: src/$(basename "$src")" -c "$src" -o "$OUT/$(basename "$src").o"
+  total=$(echo "$total + $LAST_CPU" | bc)
 done
+echo "(b) compiled unit, all src/*.cpp: cpu $total s"
 echo "load average after:  $(cut -d' ' -f1-3 /proc/loadavg)"
