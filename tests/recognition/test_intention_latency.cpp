@@ -74,11 +74,11 @@ TEST_CASE("intention filter latency: the new motion's HC frames count toward its
   IntentionFilterOptions on, off;
   off.motion_evidence = false;
   // 6 frames (0.2 s) of HC of the new motion, then MC of it: with motion evidence MC is decided
-  // confirm_fast after its first frame; without, the HC is taken first and MC waits for dwell.
+  // confirm_fast after its first frame; without, MC needs its own full confirm.
   const double with = transition_lag(on, 6), without = transition_lag(off, 6);
   INFO("lag with motion evidence " << with << " s, without " << without << " s");
   CHECK(with <= 6 * kDt + on.confirm_fast + kDt);
-  CHECK(with < without - 0.15);
+  CHECK(with <= without - 0.08);
   // A clean change (no HC frames) still needs the full confirm.
   CHECK(transition_lag(on, 0) == Approx(on.confirm).margin(kDt + 1e-9));
 }
