@@ -102,7 +102,7 @@ TEST_CASE("Recogniser: a pose unlike every motion gives DM, one arm elsewhere gi
     if (it.mode == Mode::DM) {
       CHECK(it.motion == -1);
       CHECK(it.user_parts == kAllBodyParts);
-      CHECK(it.combination == 0);
+      CHECK(it.combination == -1);  // no CombinationTable behind the default recogniser
     }
   }
   CHECK(dm == n);
@@ -121,7 +121,7 @@ TEST_CASE("Recogniser: a pose unlike every motion gives DM, one arm elsewhere gi
       ++hc;
       CHECK((it.g_u & body_part_joints(kBodyLeftArm)) == body_part_joints(kBodyLeftArm));
       CHECK((it.g_mc & it.g_u) == 0);
-      CHECK(it.combination > 0);
+      CHECK(it.combination == -1);
     }
   }
   // The default part rule compares each part over 5 sub-windows with candidates chosen by the
@@ -205,7 +205,7 @@ TEST_CASE("Recogniser: push() equals recognise() on the window's features, searc
     CHECK(a.mode == b.mode);
     CHECK(a.motion == b.motion);
     CHECK(a.user_parts == b.user_parts);
-    CHECK(a.clip == b.clip);
+    CHECK(a.db_clip == b.db_clip);
   }
   RecogniserConfig cfg;
   cfg.search_every = 3;

@@ -106,6 +106,8 @@ class IntentionFilter {
   void pass_through(const Intention& raw) {
     current_.clip = raw.clip;
     current_.clip_time = raw.clip_time;
+    current_.db_clip = raw.db_clip;
+    current_.db_clip_time = raw.db_clip_time;
     current_.distance = raw.distance;
     current_.combination = raw.combination;
     current_.g_mc = raw.g_mc;

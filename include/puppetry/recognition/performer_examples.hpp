@@ -324,7 +324,7 @@ class PartHysteresis {
       out_.user_parts = kAllBodyParts;
       out_.g_u = (JointMask(1) << kTrackerJointCount) - 1;
       out_.g_mc = 0;
-      out_.combination = 0;
+      out_.combination = -1;
       return out_;
     }
     JointMask gu = 0;
@@ -334,7 +334,7 @@ class PartHysteresis {
     out_.g_u = gu;
     out_.g_mc = ((JointMask(1) << kTrackerJointCount) - 1) & ~gu;
     out_.mode = state_ ? Mode::HC : Mode::MC;
-    out_.combination = 1 + out_.motion * 63 + static_cast<int>(kAllBodyParts & ~state_) - 1;
+    out_.combination = -1;  // no CombinationTable behind the default recogniser (intention.hpp)
     return out_;
   }
   const Intention& current() const { return out_; }

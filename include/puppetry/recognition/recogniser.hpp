@@ -595,7 +595,7 @@ class Recogniser {
       return intention_;
     }
     if (frame_counter_++ % model_->config.search_every != 0) {
-      if (intention_.clip >= 0 && dt > 0) intention_.clip_time += dt;
+      if (intention_.db_clip >= 0 && dt > 0) intention_.db_clip_time += dt;
       return intention_;
     }
     model_->features.compute(window_, model_->rate, raw_.data());
@@ -721,15 +721,17 @@ class Recogniser {
       out.user_parts = kAllBodyParts;
       out.g_u = (JointMask(1) << kTrackerJointCount) - 1;
       out.g_mc = 0;
-      out.combination = 0;
+      out.combination = -1;
       return;
     }
     std::copy(best_distance_, best_distance_ + kBodyPartCount, part_distance_);
     const int motion = best;
     const int nearest = pool_i_[static_cast<std::size_t>(motion * P)];  // the motion's nearest window
     out.motion = motion;
-    out.clip = M.clip[nearest];
-    out.clip_time = M.time[nearest];
+    out.db_clip = M.clip[nearest];  // database space (a library clip: PuppetRecogniser maps it)
+    out.db_clip_time = M.time[nearest];
+    out.clip = -1;
+    out.clip_time = 0.0;
     out.distance = std::sqrt(static_cast<double>(pool_d_[static_cast<std::size_t>(motion * P)]));
     BodyPartMask out_parts = best_parts & M.config.hc_parts;
     JointMask gu = 0;
@@ -739,10 +741,7 @@ class Recogniser {
     out.g_mc = ((JointMask(1) << kTrackerJointCount) - 1) & ~gu;
     out.user_parts = out_parts;
     out.mode = out_parts ? Mode::HC : Mode::MC;
-    // Index in the body-part combination table: 0 = DM, then per motion the 63 non-empty
-    // subsets of clip-driven parts (nu * 2^6 - (nu - 1) entries; cf. paper Sect. 4.3).
-    const unsigned mc_parts = kAllBodyParts & ~out_parts;
-    out.combination = 1 + motion * 63 + static_cast<int>(mc_parts) - 1;
+    out.combination = -1;  // the default recogniser has no CombinationTable (intention.hpp)
   }
 
   /// Per-part squared distances of the last recognised window (diagnostics).
