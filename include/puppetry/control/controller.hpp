@@ -398,6 +398,7 @@ class Controller {
   void begin_call() {
     state_.events.clear();
     state_.character_events.clear();
+    state_.root_delta = RootMotion<double>{};  // set by step(); none when the call does not step
     action_.E = &environment_;  // (re)pointed here so a moved Controller stays valid
     action_.B = &objects_;
     call_motion_ = player_.motion();
