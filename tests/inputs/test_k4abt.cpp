@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
+fs::path k4a_scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / "puppetry_test_k4abt";
   fs::create_directories(dir);
   return dir / name;
@@ -44,7 +44,7 @@ std::string frame_text(long long usec, const std::string& bodies) {
   return "{\"frame_id\":0,\"timestamp_usec\":" + std::to_string(usec) + ",\"bodies\":[" + bodies + "]}";
 }
 
-std::string error_of(const std::string& text) {
+std::string k4a_error_of(const std::string& text) {
   try {
     k4abt::parse_k4abt_text(text, "take.json");
   } catch (const Error& e) {
@@ -94,7 +94,7 @@ TEST_CASE("k4abt: a CMU walk written as offline_processor JSON reads back in met
   frames[5][0].level[kK4HandLeft] = 1;   // LOW
   frames[5][0].level[kK4ElbowLeft] = 3;  // HIGH
   const Eigen::Vector3d camera(0.2, 0.9, 3.5);
-  const fs::path p = scratch("walk.json");
+  const fs::path p = k4a_scratch("walk.json");
   k4abt::write_k4abt(p.string(), frames, times, camera);
   const k4abt::Take t = k4abt::read_k4abt(p.string());
   REQUIRE(t.size() == 61);
@@ -137,7 +137,7 @@ TEST_CASE("k4abt: a CMU walk written as offline_processor JSON reads back in met
 }
 
 TEST_CASE("k4abt: malformed input is a puppetry::Error naming the file and line, frame, body or joint", "[inputs][k4abt][errors]") {
-  CHECK(error_of(file_text(frame_text(0, body_text()))).empty());
+  CHECK(k4a_error_of(file_text(frame_text(0, body_text()))).empty());
   struct Case {
     std::string text, expect;
   };
@@ -166,14 +166,14 @@ TEST_CASE("k4abt: malformed input is a puppetry::Error naming the file and line,
   };
   for (const Case& c : cases) {
     INFO(c.text.substr(0, 160));
-    const std::string e = error_of(c.text);
+    const std::string e = k4a_error_of(c.text);
     INFO("error: " << e);
     CHECK(e.find(c.expect) != std::string::npos);
   }
   // A zero quaternion.
   std::string q = "[";
   for (int j = 0; j < 32; ++j) q += std::string(j ? "," : "") + (j == 2 ? "[0,0,0,0]" : "[1,0,0,0]");
-  CHECK(error_of(file_text(frame_text(0, body_text(",\"joint_orientations\":" + q + "]")))).find("joint 'SPINE_CHEST' (2): orientation is not a unit quaternion") !=
+  CHECK(k4a_error_of(file_text(frame_text(0, body_text(",\"joint_orientations\":" + q + "]")))).find("joint 'SPINE_CHEST' (2): orientation is not a unit quaternion") !=
         std::string::npos);
   CHECK_THROWS_WITH(k4abt::read_k4abt("/nonexistent/k.json"), Catch::Contains("/nonexistent/k.json: cannot open"));
 }
@@ -190,7 +190,7 @@ TEST_CASE("k4abt: two bodies in one file, the follower keeps one (another walkin
       for (auto& p : s.world) p.x() -= 1.5;
     frames[k].insert(frames[k].begin(), s);  // listed first
   }
-  const fs::path p = scratch("two.json");
+  const fs::path p = k4a_scratch("two.json");
   k4abt::write_k4abt(p.string(), frames, times, Eigen::Vector3d(0, 1.0, 3.0));
   const k4abt::Take t = k4abt::read_k4abt(p.string());
   CHECK(t.body_count == 2);

@@ -3,6 +3,7 @@
 // recordings (a bounded subset; scripts/puppet-kinect-table.sh runs them all), and the error paths.
 // Runs the built program, reads what it wrote.
 #include "test_data.hpp"
+#include "test_text.hpp"
 
 #include <adapters/bvh/bvh.hpp>
 #include <adapters/performer/teach_recording.hpp>
@@ -26,12 +27,7 @@ using namespace puppetry;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using puppetry_test::slurp;  // tests/support/test_text.hpp
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::path(PUPPETRY_BINARY_DIR) / "tests" / "puppet" / name;
@@ -40,7 +36,7 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-std::string q(const fs::path& p) { return "\"" + p.string() + "\""; }
+using puppetry_test::q;
 
 /// Runs the program with `args` (PUPPETRY_DATA pointed at `data`); returns the exit status and
 /// leaves stdout + stderr in `log`.

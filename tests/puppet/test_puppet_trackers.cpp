@@ -3,6 +3,7 @@
 // (33 landmarks, hip-centred, y down) and as a k4abt take (32 joints, mm) recognised like the
 // same clip as 15 tracker joints (within 5 points). Skipped without ../shared/data.
 #include "test_data.hpp"
+#include "test_text.hpp"
 
 #include <adapters/asf/asf.hpp>
 #include <adapters/k4abt/k4abt.hpp>
@@ -23,12 +24,7 @@ using namespace puppetry;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using puppetry_test::slurp;  // tests/support/test_text.hpp
 
 fs::path fresh(const std::string& name) {
   const fs::path d = fs::path(PUPPETRY_BINARY_DIR) / "tests" / "puppet" / name;
@@ -37,7 +33,7 @@ fs::path fresh(const std::string& name) {
   return d;
 }
 
-std::string q(const fs::path& p) { return "\"" + p.string() + "\""; }
+using puppetry_test::q;
 
 int run(const std::string& args, const fs::path& log) {
   const std::string cmd = "timeout 300 " + q(PUPPETRY_PUPPET_EXE) + " " + args + " > " + q(log) + " 2>&1";
@@ -46,7 +42,7 @@ int run(const std::string& args, const fs::path& log) {
 }
 
 /// Share of timeline frames in `mode` (and `motion`, unless empty).
-double share(const nlohmann::json& t, const std::string& mode, const std::string& motion = "") {
+double share_of(const nlohmann::json& t, const std::string& mode, const std::string& motion = "") {
   long n = 0, k = 0;
   for (const auto& e : t) {
     ++n;
@@ -68,8 +64,8 @@ TEST_CASE("puppet --tracker mediapipe on the real squats: no confident locomotio
   CHECK(t.size() > 350);
   double loco = 0;
   for (const char* m : {"walk_forward", "walk_right", "walk_left", "run_forward", "run_right", "run_left", "jump_low", "jump_high"})
-    loco += share(t, "MC", m);
-  WARN("real squats: DM " << 100 * share(t, "DM") << " %, HC " << 100 * share(t, "HC") << " %, MC " << 100 * share(t, "MC")
+    loco += share_of(t, "MC", m);
+  WARN("real squats: DM " << 100 * share_of(t, "DM") << " %, HC " << 100 * share_of(t, "HC") << " %, MC " << 100 * share_of(t, "MC")
                           << " % (locomotion " << 100 * loco << " %) of " << t.size() << " frames");
   CHECK(loco <= 0.10);
   CHECK(s.dump().find("\"finite\":true") != std::string::npos);
@@ -114,7 +110,7 @@ TEST_CASE("puppet --tracker: a CMU walk as MediaPipe and k4abt takes is recognis
     const fs::path out = dir / ("out-" + std::to_string(i));
     REQUIRE(run(c.args + db + " --out " + q(out), dir / ("log-" + std::to_string(i) + ".txt")) == 0);
     const auto t = nlohmann::json::parse(slurp(out / "timeline.json"));
-    mc[i] = share(t, "MC", "walk_forward");
+    mc[i] = share_of(t, "MC", "walk_forward");
     if (i == 0) first = t;
     long same = 0;
     for (std::size_t k = 0; k < t.size() && k < first.size(); ++k) same += t[k]["mode"] == first[k]["mode"] && t[k]["motion"] == first[k]["motion"];

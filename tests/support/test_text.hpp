@@ -10,9 +10,21 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace puppetry_test {
+
+/// A whole file as a string ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+/// A path double-quoted for a shell command line.
+inline std::string q(const std::filesystem::path& p) { return "\"" + p.string() + "\""; }
 
 inline constexpr double kDeg = 3.14159265358979323846 / 180.0;
 

@@ -2,7 +2,7 @@
 // so an engine loads the character's model at start-up instead of retraining (issue 13 item 1).
 // Every field of every type is listed once, in the describe() overloads below (one function per
 // type, used for writing and reading alike): a field added to RecogniserModel etc. goes there,
-// with kPuppetModelVersion bumped. Plain structs of numbers (RecogniserConfig, RetargetOptions,
+// with kPuppetModelVersion bumped. Plain structs of numbers (RetargetOptions,
 // PaperRecogniserOptions) are stored as bytes, their sizes in the header: a file written by a
 // build with other fields is refused ("retrain"), never misread. Little-endian hosts (x86, ARM).
 // Errors (puppetry::Error) name the file.
@@ -25,7 +25,7 @@
 
 namespace puppetry {
 
-inline constexpr std::uint32_t kPuppetModelVersion = 1;
+inline constexpr std::uint32_t kPuppetModelVersion = 2;  // 2: RecogniserConfig field by field (hypotheses), Zv
 
 namespace model_io {
 
@@ -69,12 +69,9 @@ std::enable_if_t<std::is_arithmetic<T>::value || std::is_enum<T>::value> describ
   a.bytes(&v, sizeof v);
 }
 template <class A>
-void describe_raw(A& a, RecogniserConfig& v) { a.bytes(&v, sizeof v); }
-template <class A>
 void describe_raw(A& a, RetargetOptions& v) { a.bytes(&v, sizeof v); }
 template <class A>
 void describe_raw(A& a, PaperRecogniserOptions& v) { a.bytes(&v, sizeof v); }
-static_assert(std::is_trivially_copyable<RecogniserConfig>::value, "RecogniserConfig: stored as bytes");
 static_assert(std::is_trivially_copyable<RetargetOptions>::value, "RetargetOptions: stored as bytes");
 static_assert(std::is_trivially_copyable<PaperRecogniserOptions>::value, "PaperRecogniserOptions: stored as bytes");
 
@@ -144,13 +141,24 @@ void describe(A& a, MotionLabel& m) { describe(a, m.name), describe(a, m.active)
 template <class A>
 void describe(A& a, MotionLabels& l) { describe(a, l.joints), describe(a, l.motions), describe(a, l.source); }
 template <class A>
+void describe(A& a, RecogniserConfig& c) {
+  describe(a, c.window_ms), describe(a, c.parts), describe(a, c.root_weight), describe(a, c.vspeed_weight);
+  describe(a, c.speed_weight), describe(a, c.travel_weight), describe(a, c.per_block_scale), describe(a, c.pca_dims);
+  describe(a, c.k), describe(a, c.balance), describe(a, c.part_candidates), describe(a, c.percentile);
+  describe(a, c.dm_percentile), describe(a, c.slack), describe(a, c.hc_parts), describe(a, c.dm_out_parts);
+  describe(a, c.max_calibration_windows), describe(a, c.local_scale), describe(a, c.search_every), describe(a, c.part_pool);
+  describe(a, c.part_subwindows), describe(a, c.hypotheses), describe(a, c.vote_pool), describe(a, c.part_penalty);
+  describe(a, c.switch_margin);
+}
+template <class A>
 void describe(A& a, RecogniserModel& m) {
-  describe_raw(a, m.config);
+  describe(a, m.config);
   describe(a, m.motions), describe(a, m.features), describe(a, m.rate), describe(a, m.window_frames), describe(a, m.space);
   describe(a, m.Y), describe(a, m.Z), describe(a, m.ynorm), describe(a, m.label), describe(a, m.clip), describe(a, m.db_window);
   describe(a, m.time), describe(a, m.class_begin), describe(a, m.class_end), describe(a, m.vote_weight);
   describe(a, m.threshold), describe(a, m.dm_threshold), describe(a, m.local), describe(a, m.part_dims), describe(a, m.clip_names);
-  describe(a, m.Y_without), describe(a, m.ynorm_without), describe(a, m.part_features), describe(a, m.part_space), describe(a, m.Zp);
+  describe(a, m.Zv), describe(a, m.zv_perm), describe(a, m.zv_begin);
+  describe(a, m.part_features), describe(a, m.part_space), describe(a, m.Zp);
   describe(a, m.part_perm), describe(a, m.part_begin);
 }
 template <class A>
