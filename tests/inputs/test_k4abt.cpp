@@ -40,7 +40,7 @@ std::string file_text(const std::string& frames, const std::string& top = "") {
   return "{" + top + "\"frames\":[" + frames + "]}";
 }
 
-std::string frame_text(long long usec, const std::string& bodies) {
+std::string k4a_frame_text(long long usec, const std::string& bodies) {
   return "{\"frame_id\":0,\"timestamp_usec\":" + std::to_string(usec) + ",\"bodies\":[" + bodies + "]}";
 }
 
@@ -121,14 +121,14 @@ TEST_CASE("k4abt: a CMU walk written as offline_processor JSON reads back in met
   CHECK(t.raw[5].confidence[kK4Pelvis] == 1.0f);  // MEDIUM
   CHECK(t.frames[5].confidence[kLeftHand] == 0.5f);
   // Camera axes: y down, z away. A point 1 m above and 2 m in front of the camera.
-  const std::string one = file_text(frame_text(1000000, body_text("", joints_text(kK4Head, "[100,-1000,2000]"))));
+  const std::string one = file_text(k4a_frame_text(1000000, body_text("", joints_text(kK4Head, "[100,-1000,2000]"))));
   const k4abt::Take u = k4abt::parse_k4abt_text(one, "one.json");
   CHECK((u.raw[0].position[kK4Head] - Eigen::Vector3d(0.1, 1.0, -2.0)).norm() < 1e-12);
   CHECK(u.frames[0].time == 1.0);
   // Strings for the levels, and the dispatcher.
   std::string levels = "[";
   for (int j = 0; j < 32; ++j) levels += std::string(j ? "," : "") + (j == 3 ? "\"K4ABT_JOINT_CONFIDENCE_LOW\"" : "\"MEDIUM\"");
-  const k4abt::Take v = k4abt::parse_k4abt_text(file_text(frame_text(0, body_text(",\"joint_confidences\":" + levels + "]"))), "s.json");
+  const k4abt::Take v = k4abt::parse_k4abt_text(file_text(k4a_frame_text(0, body_text(",\"joint_confidences\":" + levels + "]"))), "s.json");
   CHECK(v.raw[0].confidence[3] == 0.5f);
   CHECK(v.raw[0].confidence[4] == 1.0f);
   const trackers::TrackerTake tt = trackers::read_tracker_file("k4abt", p.string());
@@ -137,7 +137,7 @@ TEST_CASE("k4abt: a CMU walk written as offline_processor JSON reads back in met
 }
 
 TEST_CASE("k4abt: malformed input is a puppetry::Error naming the file and line, frame, body or joint", "[inputs][k4abt][errors]") {
-  CHECK(k4a_error_of(file_text(frame_text(0, body_text()))).empty());
+  CHECK(k4a_error_of(file_text(k4a_frame_text(0, body_text()))).empty());
   struct Case {
     std::string text, expect;
   };
@@ -147,22 +147,22 @@ TEST_CASE("k4abt: malformed input is a puppetry::Error naming the file and line,
       {"{}", "take.json: no 'frames' array"},
       {file_text(""), "take.json: no body in any frame"},
       {file_text("3"), "take.json: frame 0: a frame is an object"},
-      {file_text(frame_text(0, "7")), "take.json: frame 0, body 0: a body is an object"},
-      {file_text(frame_text(0, "{\"body_id\":1}")), "frame 0, body 0: no 'joint_positions'"},
-      {file_text(frame_text(0, "{\"body_id\":\"a\",\"joint_positions\":" + joints_text() + "}")), "body_id is not an integer"},
-      {file_text(frame_text(0, body_text("", "[[0,0,0]]"))), "joint_positions has 1 joints, k4abt has 32"},
-      {file_text(frame_text(0, body_text("", joints_text(6, "[0,\"y\",0]")))), "frame 0, body 0, joint 'ELBOW_LEFT' (6): y is not a number"},
-      {file_text(frame_text(0, body_text("", joints_text(7, "[0,0]")))), "joint 'WRIST_LEFT' (7): a position is [x, y, z]"},
-      {file_text(frame_text(0, body_text("", joints_text(8, "[0,0,1e9]")))), "joint 'HAND_LEFT' (8): position beyond 100 m"},
-      {file_text(frame_text(0, body_text()) + "," + frame_text(0, body_text()) + "," + frame_text(-5, body_text())),
+      {file_text(k4a_frame_text(0, "7")), "take.json: frame 0, body 0: a body is an object"},
+      {file_text(k4a_frame_text(0, "{\"body_id\":1}")), "frame 0, body 0: no 'joint_positions'"},
+      {file_text(k4a_frame_text(0, "{\"body_id\":\"a\",\"joint_positions\":" + joints_text() + "}")), "body_id is not an integer"},
+      {file_text(k4a_frame_text(0, body_text("", "[[0,0,0]]"))), "joint_positions has 1 joints, k4abt has 32"},
+      {file_text(k4a_frame_text(0, body_text("", joints_text(6, "[0,\"y\",0]")))), "frame 0, body 0, joint 'ELBOW_LEFT' (6): y is not a number"},
+      {file_text(k4a_frame_text(0, body_text("", joints_text(7, "[0,0]")))), "joint 'WRIST_LEFT' (7): a position is [x, y, z]"},
+      {file_text(k4a_frame_text(0, body_text("", joints_text(8, "[0,0,1e9]")))), "joint 'HAND_LEFT' (8): position beyond 100 m"},
+      {file_text(k4a_frame_text(0, body_text()) + "," + k4a_frame_text(0, body_text()) + "," + k4a_frame_text(-5, body_text())),
        "frame 2: timestamp_usec out of range"},
-      {file_text(frame_text(100, body_text()) + "," + frame_text(50, body_text())), "take.json: frame 1: time 0.000050 s is below"},
-      {file_text(frame_text(0, body_text(",\"joint_confidences\":[1]"))), "joint_confidences is not an array of 32 levels"},
-      {file_text(frame_text(0, body_text(",\"joint_confidences\":" + joints_text()))), "joint 'PELVIS' (0): confidence is not a k4abt level"},
-      {file_text(frame_text(0, body_text(",\"joint_orientations\":" + joints_text()))), "joint 'PELVIS' (0): an orientation is [w, x, y, z]"},
-      {file_text(frame_text(0, body_text(",\"joint_orientations\":[" + std::string(31 * 10, ' ') + "]"))), "joint_orientations is not an array of 32"},
-      {file_text(frame_text(0, body_text()), "\"joint_names\":[\"PELVIS\"],"), "lists 1 joints; the k4abt SDK v1.0+ has 32"},
-      {file_text(frame_text(0, "{\"body_id\":1,\"joint_positions\":" + joints_text() + "}"), "\"joint_names\":3,"), "'joint_names' is not an array"},
+      {file_text(k4a_frame_text(100, body_text()) + "," + k4a_frame_text(50, body_text())), "take.json: frame 1: time 0.000050 s is below"},
+      {file_text(k4a_frame_text(0, body_text(",\"joint_confidences\":[1]"))), "joint_confidences is not an array of 32 levels"},
+      {file_text(k4a_frame_text(0, body_text(",\"joint_confidences\":" + joints_text()))), "joint 'PELVIS' (0): confidence is not a k4abt level"},
+      {file_text(k4a_frame_text(0, body_text(",\"joint_orientations\":" + joints_text()))), "joint 'PELVIS' (0): an orientation is [w, x, y, z]"},
+      {file_text(k4a_frame_text(0, body_text(",\"joint_orientations\":[" + std::string(31 * 10, ' ') + "]"))), "joint_orientations is not an array of 32"},
+      {file_text(k4a_frame_text(0, body_text()), "\"joint_names\":[\"PELVIS\"],"), "lists 1 joints; the k4abt SDK v1.0+ has 32"},
+      {file_text(k4a_frame_text(0, "{\"body_id\":1,\"joint_positions\":" + joints_text() + "}"), "\"joint_names\":3,"), "'joint_names' is not an array"},
   };
   for (const Case& c : cases) {
     INFO(c.text.substr(0, 160));
@@ -173,7 +173,7 @@ TEST_CASE("k4abt: malformed input is a puppetry::Error naming the file and line,
   // A zero quaternion.
   std::string q = "[";
   for (int j = 0; j < 32; ++j) q += std::string(j ? "," : "") + (j == 2 ? "[0,0,0,0]" : "[1,0,0,0]");
-  CHECK(k4a_error_of(file_text(frame_text(0, body_text(",\"joint_orientations\":" + q + "]")))).find("joint 'SPINE_CHEST' (2): orientation is not a unit quaternion") !=
+  CHECK(k4a_error_of(file_text(k4a_frame_text(0, body_text(",\"joint_orientations\":" + q + "]")))).find("joint 'SPINE_CHEST' (2): orientation is not a unit quaternion") !=
         std::string::npos);
   CHECK_THROWS_WITH(k4abt::read_k4abt("/nonexistent/k.json"), Catch::Contains("/nonexistent/k.json: cannot open"));
 }

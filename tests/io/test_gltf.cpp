@@ -30,7 +30,7 @@ namespace {
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
-std::string run_capture(const std::string& cmd, int& rc) {
+std::string gltf_run_capture(const std::string& cmd, int& rc) {
   std::string out;
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   if (!p) {
@@ -248,7 +248,7 @@ fs::path npm_modules(const std::vector<std::string>& packages) {
   // ctest may run two cases at once: one npm install at a time (flock, util-linux), the second sees the first's.
   const std::string install = "{ " + test + "; } || npm install --no-audit --no-fund --prefix " + q(prefix) + names;
   int rc = 0;
-  const std::string log = run_capture(have("flock") ? "flock " + q(prefix / ".install.lock") + " sh -c \"" + install + "\"" : install, rc);
+  const std::string log = gltf_run_capture(have("flock") ? "flock " + q(prefix / ".install.lock") + " sh -c \"" + install + "\"" : install, rc);
   for (const auto& p : packages)
     if (rc != 0 || !fs::exists(modules / p / "package.json")) {
       WARN("SKIPPED: npm install" << names << " failed (rc " << rc << "): " << log);
@@ -264,7 +264,7 @@ std::string validate(const std::vector<fs::path>& files) {
   int rc = 0;
   std::string cmd = "node " + q(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "gltf-validate.js") + " --modules " + q(modules);
   for (const auto& f : files) cmd += " " + q(f);
-  const std::string out = run_capture(cmd, rc);
+  const std::string out = gltf_run_capture(cmd, rc);
   INFO(out);
   CHECK(rc == 0);
   WARN(out);
@@ -294,7 +294,7 @@ bool run_puppet(const fs::path& dir) {
   }
   const fs::path src = puppetry_test::source_dir();
   int rc = 0;
-  const std::string log = run_capture(q(puppet) + " --recording " + q(src / "data" / "demo" / "performer.jsonl") + " --database " +
+  const std::string log = gltf_run_capture(q(puppet) + " --recording " + q(src / "data" / "demo" / "performer.jsonl") + " --database " +
                                           q(src / "data" / "demo" / "INDEX.tsv") + " --out " + q(dir) + " --quiet",
                                       rc);
   INFO(log);
@@ -364,7 +364,7 @@ TEST_CASE("three-vrm's VRM animation loader reads the .vrma: 22 bone tracks, hip
   const fs::path modules = npm_modules({"three", "@pixiv/three-vrm-animation"});
   if (modules.empty()) return;
   int rc = 0;
-  const std::string out = run_capture("node " + q(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "vrma-three-check.mjs") + " " + q(modules) +
+  const std::string out = gltf_run_capture("node " + q(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "vrma-three-check.mjs") + " " + q(modules) +
                                       " " + q(dir / "clip.vrma"), rc);
   WARN(out);
   CHECK(rc == 0);
@@ -409,7 +409,7 @@ TEST_CASE("Blender's glTF importer reads the .glb with all bones, frames and roo
   const std::string cmd = "blender -b --factory-startup --python " + q(fs::path(PUPPETRY_SOURCE_DIR) / "tests" / "io" / "blender_import_gltf.py") +
                           " -- " + q(glb) + " " + std::to_string(clip.skeleton.size()) + " " +
                           std::to_string(clip.frame_count()) + " " + std::to_string(root_travel(clip));
-  const std::string out = run_capture(cmd, rc);
+  const std::string out = gltf_run_capture(cmd, rc);
   INFO(out);
   if (out.find("No module named 'numpy'") != std::string::npos) {
     WARN("SKIPPED: Blender's glTF importer needs numpy (Debian: apt-get install python3-numpy)");

@@ -38,7 +38,7 @@ struct Labels {
 };
 
 /// The puppet's model of the shipped demo (as scripts/run-demo.sh: INDEX.tsv + the mimicry take).
-puppet::Database demo_model(const std::string& demo) {
+puppet::Database render_rate_demo_model(const std::string& demo) {
   puppet::ModelFiles files;
   files.index_path = demo + "INDEX.tsv";
   files.mimicry = {demo + "mimicry.jsonl"};
@@ -55,7 +55,7 @@ double agreement(const Labels& l, const std::string& truth) {
 TEST_CASE("the demo performer rendered at 90 Hz (advance) with 30 Hz tracker frames (update) agrees as at 30 Hz",
           "[puppet][render_rate]") {
   const std::string demo = PUPPETRY_SOURCE_DIR "/data/demo/";
-  const puppet::Database db = demo_model(demo);
+  const puppet::Database db = render_rate_demo_model(demo);
   const puppet::Performance perf = puppet::load_recording(demo + "performer.jsonl");
   REQUIRE(perf.frames.size() == 1530);
   REQUIRE_FALSE(perf.truth_path.empty());
@@ -124,7 +124,7 @@ TEST_CASE("ControllerOptions::smooth_tracker on real Kinect recordings: the char
   const auto dir = puppetry_test::kinect_dir() / "utkinect_action3d";
   PUPPETRY_REQUIRE_DATA(dir, "UTKinect-Action3D recordings");
   const std::string demo = PUPPETRY_SOURCE_DIR "/data/demo/";
-  const puppet::Database db = demo_model(demo);
+  const puppet::Database db = render_rate_demo_model(demo);
   const int n = db.character().size();
   double sum[2] = {0, 0};
   long count[2] = {0, 0};
