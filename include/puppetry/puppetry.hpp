@@ -5,6 +5,7 @@
 #pragma once
 
 // core model
+#include <puppetry/core/angles.hpp>
 #include <puppetry/core/azure_kinect.hpp>
 #include <puppetry/core/body_parts.hpp>
 #include <puppetry/core/clip.hpp>

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <puppetry/control/two_bone_ik.hpp>
+#include <puppetry/core/angles.hpp>
 #include <puppetry/core/clip.hpp>
 #include <puppetry/core/pose.hpp>
 #include <puppetry/core/skeleton.hpp>
@@ -90,7 +91,7 @@ inline double heading_of(const Eigen::Quaterniond& q) {
   return std::atan2(z.x(), z.z());
 }
 inline Eigen::Quaterniond yaw_rotation(double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY())); }
-inline double wrap_angle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+using puppetry::wrap_angle;  // core/angles.hpp
 /// Pose distance for loop search: summed angular distance of non-root local rotations.
 inline double pose_distance(const Pose& a, const Pose& b) {
   double d = std::abs(a.root.y() - b.root.y()) * 4.0;

@@ -16,10 +16,8 @@ namespace puppetry {
 struct FlannRecogniserSearch {
   std::shared_ptr<FlannSearch<float>> index;
 
-  static FlannOptions& default_options() {
-    static FlannOptions o;  // FlannSearch's defaults
-    return o;
-  }
+  /// FlannSearch's defaults (a value: no shared mutable state).
+  static FlannOptions default_options() { return FlannOptions{}; }
 
   FlannRecogniserSearch() = default;
   explicit FlannRecogniserSearch(const RecogniserModel& m, FlannOptions options = default_options()) {

@@ -4,6 +4,7 @@
 // vertical velocity, each optionally averaged over 2-3 consecutive parts of the window.
 #pragma once
 
+#include <puppetry/core/angles.hpp>
 #include <puppetry/core/body_parts.hpp>
 #include <puppetry/core/skeleton.hpp>
 #include <puppetry/core/tracker_frame.hpp>
@@ -157,12 +158,7 @@ struct HeadingFeatures {
     return std::atan2(-L.z(), L.x());
   }
 
-  static double wrap_angle(double a) {
-    constexpr double pi = 3.14159265358979323846;
-    a = std::fmod(a + pi, 2.0 * pi);
-    if (a < 0) a += 2.0 * pi;
-    return a - pi;
-  }
+  static double wrap_angle(double a) { return puppetry::wrap_angle(a); }  ///< core/angles.hpp
 
   /// Same over frames[0..n) of any indexable sequence (offline use: a clip's frames).
   template <class FrameAt>
