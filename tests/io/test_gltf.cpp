@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string sq(const fs::path& p) { return "'" + p.string() + "'"; }
 
 std::string gltf_run_capture(const std::string& cmd, int& rc) {
   std::string out;
@@ -241,14 +241,14 @@ fs::path npm_modules(const std::vector<std::string>& packages) {
   const fs::path modules = prefix / "node_modules";
   std::string test = "true", names;
   for (const auto& p : packages) {
-    test += " && test -f " + q(modules / p / "package.json");
+    test += " && test -f " + sq(modules / p / "package.json");
     names += " " + p;
   }
   fs::create_directories(prefix);
   // ctest may run two cases at once: one npm install at a time (flock, util-linux), the second sees the first's.
-  const std::string install = "{ " + test + "; } || npm install --no-audit --no-fund --prefix " + q(prefix) + names;
+  const std::string install = "{ " + test + "; } || npm install --no-audit --no-fund --prefix " + sq(prefix) + names;
   int rc = 0;
-  const std::string log = gltf_run_capture(have("flock") ? "flock " + q(prefix / ".install.lock") + " sh -c \"" + install + "\"" : install, rc);
+  const std::string log = gltf_run_capture(have("flock") ? "flock " + sq(prefix / ".install.lock") + " sh -c \"" + install + "\"" : install, rc);
   for (const auto& p : packages)
     if (rc != 0 || !fs::exists(modules / p / "package.json")) {
       WARN("SKIPPED: npm install" << names << " failed (rc " << rc << "): " << log);
@@ -262,8 +262,8 @@ std::string validate(const std::vector<fs::path>& files) {
   const fs::path modules = npm_modules({"gltf-validator"});
   if (modules.empty()) return {};
   int rc = 0;
-  std::string cmd = "node " + q(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "gltf-validate.js") + " --modules " + q(modules);
-  for (const auto& f : files) cmd += " " + q(f);
+  std::string cmd = "node " + sq(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "gltf-validate.js") + " --modules " + sq(modules);
+  for (const auto& f : files) cmd += " " + sq(f);
   const std::string out = gltf_run_capture(cmd, rc);
   INFO(out);
   CHECK(rc == 0);
@@ -294,8 +294,8 @@ bool run_puppet(const fs::path& dir) {
   }
   const fs::path src = puppetry_test::source_dir();
   int rc = 0;
-  const std::string log = gltf_run_capture(q(puppet) + " --recording " + q(src / "data" / "demo" / "performer.jsonl") + " --database " +
-                                          q(src / "data" / "demo" / "INDEX.tsv") + " --out " + q(dir) + " --quiet",
+  const std::string log = gltf_run_capture(sq(puppet) + " --recording " + sq(src / "data" / "demo" / "performer.jsonl") + " --database " +
+                                          sq(src / "data" / "demo" / "INDEX.tsv") + " --out " + sq(dir) + " --quiet",
                                       rc);
   INFO(log);
   REQUIRE(rc == 0);
@@ -364,8 +364,8 @@ TEST_CASE("three-vrm's VRM animation loader reads the .vrma: 22 bone tracks, hip
   const fs::path modules = npm_modules({"three", "@pixiv/three-vrm-animation"});
   if (modules.empty()) return;
   int rc = 0;
-  const std::string out = gltf_run_capture("node " + q(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "vrma-three-check.mjs") + " " + q(modules) +
-                                      " " + q(dir / "clip.vrma"), rc);
+  const std::string out = gltf_run_capture("node " + sq(fs::path(PUPPETRY_SOURCE_DIR) / "scripts" / "vrma-three-check.mjs") + " " + sq(modules) +
+                                      " " + sq(dir / "clip.vrma"), rc);
   WARN(out);
   CHECK(rc == 0);
   CHECK(out.find("rotation_tracks=22 ") != std::string::npos);
@@ -406,8 +406,8 @@ TEST_CASE("Blender's glTF importer reads the .glb with all bones, frames and roo
     gltf::write_glb(glb.string(), clip);
   }
   int rc = 0;
-  const std::string cmd = "blender -b --factory-startup --python " + q(fs::path(PUPPETRY_SOURCE_DIR) / "tests" / "io" / "blender_import_gltf.py") +
-                          " -- " + q(glb) + " " + std::to_string(clip.skeleton.size()) + " " +
+  const std::string cmd = "blender -b --factory-startup --python " + sq(fs::path(PUPPETRY_SOURCE_DIR) / "tests" / "io" / "blender_import_gltf.py") +
+                          " -- " + sq(glb) + " " + std::to_string(clip.skeleton.size()) + " " +
                           std::to_string(clip.frame_count()) + " " + std::to_string(root_travel(clip));
   const std::string out = gltf_run_capture(cmd, rc);
   INFO(out);
