@@ -9,7 +9,14 @@ case "$what" in
   demo|bench) pkgs+=(python3) ;;
   fuzz) pkgs+=(clang libclang-rt-14-dev) ;;
 esac
-case "$what" in build|test) pkgs+=(libtinygltf-dev) ;; esac; if [ "$what" = test ]; then pkgs+=(nodejs); command -v npm >/dev/null 2>&1 || pkgs+=(npm); fi  # glTF export + its validator (docs/gltf.md)
+# glTF / VRM animation export (docs/gltf.md) wherever the puppet is built; the Khronos validator
+# runs on node (its npm package is installed into the build folder by the test). npm only when
+# missing: a NodeSource node already brings its own.
+case "$what" in build|test|demo|bench) pkgs+=(libtinygltf-dev) ;; esac
+if [ "$what" = test ]; then
+  pkgs+=(nodejs)
+  command -v npm >/dev/null 2>&1 || pkgs+=(npm)
+fi
 missing=()
 for p in "${pkgs[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then missing+=("$p"); fi
