@@ -21,6 +21,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <sys/wait.h>
 
 using namespace puppetry;
@@ -387,6 +388,48 @@ TEST_CASE("the puppet's demo run: character.glb and .vrma validate and match cha
   CHECK(count_of(report, dir / "character.glb", "errors") == 0);
   CHECK(count_of(report, dir / "character.vrma", "errors") == 0);
   CHECK(extensions_of(report, dir / "character.vrma") == "VRMC_vrm_animation");
+}
+
+TEST_CASE("headless Chromium renders the puppet's character.glb with three.js: a skinned body, all bones, lit pixels", "[io][gltf][chromium]") {
+  std::string chromium;
+  for (const char* c : {"chromium", "chromium-browser"})
+    if (have(c)) chromium = c;
+  if (chromium.empty() || !have("python3")) {
+    WARN("SKIPPED: chromium or python3 not installed (Debian: apt-get install chromium python3)");
+    return;
+  }
+  const fs::path modules = npm_modules({"three"});
+  if (modules.empty()) return;
+  const fs::path dir = out_dir("chromium");
+  if (!run_puppet(dir)) return;
+  // The page, the model and node_modules under one folder served on 127.0.0.1 only.
+  const fs::path site = dir / "site";
+  fs::create_directories(site);
+  fs::copy_file(fs::path(PUPPETRY_SOURCE_DIR) / "tests" / "io" / "gltf_render.html", site / "page.html", fs::copy_options::overwrite_existing);
+  fs::copy_file(dir / "character.glb", site / "model.glb", fs::copy_options::overwrite_existing);
+  fs::remove(site / "node_modules");
+  fs::create_directory_symlink(modules, site / "node_modules");
+  const int port = 20000 + static_cast<int>(::getpid() % 20000);
+  const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/page.html";
+  int rc = 0;
+  const std::string dom = gltf_run_capture(
+      "cd " + sq(site) + " && { python3 -m http.server " + std::to_string(port) + " --bind 127.0.0.1 > http.log 2>&1 & srv=$!; sleep 1; timeout 120 " +
+          chromium + " --headless --no-sandbox --disable-quic --no-first-run --disable-background-networking --disable-component-update"
+          " --disable-sync --user-data-dir=" + sq(dir / "profile") + " --use-angle=swiftshader --enable-unsafe-swiftshader"
+          " --virtual-time-budget=20000 --dump-dom " + url + " 2> chromium.log; kill $srv; }",
+      rc);
+  const std::size_t a = dom.find("<title>"), b = dom.find("</title>");
+  REQUIRE(a != std::string::npos);
+  REQUIRE(b != std::string::npos);
+  const std::string title = dom.substr(a + 7, b - a - 7);
+  WARN("headless Chromium + three.js: " << title);
+  REQUIRE(title.rfind("rendered ", 0) == 0);
+  CHECK(title.find("skinned=1 ") != std::string::npos);
+  CHECK(title.find("bones=31 ") != std::string::npos);
+  CHECK(title.find("animations=1 ") != std::string::npos);
+  const std::size_t lit = title.find("lit=");
+  REQUIRE(lit != std::string::npos);
+  CHECK(std::atoi(title.c_str() + lit + 4) > 1000);  // the body covers part of the 256 x 256 frame
 }
 
 TEST_CASE("Blender's glTF importer reads the .glb with all bones, frames and root travel", "[io][gltf][blender]") {
