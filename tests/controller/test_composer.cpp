@@ -141,7 +141,8 @@ TEST_CASE("HC: source weights ramp over the configured time instead of snapping"
     if (st.mode == Mode::HC) CHECK(st.weights[character.at("head")] == 0.0);
   }
   REQUIRE(switched > 0);
-  CHECK(switched == Approx(1.0 + 0.2).margin(0.04));  // the filter confirms a new decision after 0.2 s
+  // MC -> HC of the same motion is a refinement: the filter confirms it after refine_confirm
+  CHECK(switched == Approx(1.0 + opt.filter.refine_confirm).margin(0.04));
   CHECK(full - switched == Approx(0.5).margin(0.04));
 }
 

@@ -248,7 +248,7 @@ TEST_CASE("the event stream: calibrated, mode and motion changes, foot contacts,
   CHECK(counts[static_cast<int>(CharacterEventType::TakeOff)] == counts[static_cast<int>(CharacterEventType::Landing)]);
 }
 
-TEST_CASE("root motion: the delta integrates to the controller's root walk; the engine can own the root",
+TEST_CASE("root motion: the delta integrates to the controller's root walk, the engine can own the root",
           "[controller][runtime][root]") {
   const Skeleton character = synth::cmu_like();
   const Skeleton performer = synth::cmu_like(0.8);
@@ -295,7 +295,7 @@ TEST_CASE("root motion: the delta integrates to the controller's root walk; the 
   CHECK((Eigen::Vector2d(s.pose.root.x(), s.pose.root.z()) - Eigen::Vector2d(where.x(), where.z())).norm() < 0.3);
 }
 
-TEST_CASE("write_transforms: local and world, float and double, world and root space; short spans are an error",
+TEST_CASE("write_transforms: local and world, float and double, world and root space, short spans are an error",
           "[controller][runtime][output]") {
   const Skeleton character = synth::cmu_like();
   const Skeleton performer = synth::cmu_like(0.8);

@@ -182,7 +182,7 @@ TEST_CASE("mediapipe: malformed input is a puppetry::Error naming the file and l
   CHECK_THROWS_WITH(mediapipe::read_mediapipe("/nonexistent/take.json"), Catch::Contains("/nonexistent/take.json: cannot open"));
 }
 
-TEST_CASE("mediapipe: several poses per frame are bodies of one instant; visibility and presence become confidence", "[inputs][mediapipe]") {
+TEST_CASE("mediapipe: several poses per frame are bodies of one instant, visibility and presence become confidence", "[inputs][mediapipe]") {
   const std::string two = "[" + pose_text() + "," + pose_text() + "]";
   const std::string text = "{\"timestamp_ms\":0,\"world_landmarks\":" + two + "}\n{\"timestamp_ms\":40,\"world_landmarks\":" +
                            pose_text(27, "{\"x\":0,\"y\":0.8,\"z\":0,\"visibility\":0.3,\"presence\":0.6}") + "}\n";

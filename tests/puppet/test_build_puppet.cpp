@@ -64,7 +64,7 @@ std::shared_ptr<const PuppetModel> demo_model(PuppetMethod method = PuppetMethod
 
 }  // namespace
 
-TEST_CASE("build_puppet: library, recogniser and clip map over the same motions; window from the config", "[puppet][build]") {
+TEST_CASE("build_puppet: library, recogniser and clip map over the same motions, window from the config", "[puppet][build]") {
   const PuppetSources src = demo_sources();
   const auto model = demo_model();
   REQUIRE(model->motions == puppet_motions());
