@@ -246,9 +246,9 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
   }
   std::ofstream(dir / "cut.puppet", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   CHECK_THROWS_WITH(load_puppet_model((dir / "cut.puppet").string()), Catch::Contains("cut.puppet: truncated") || Catch::Contains("cut.puppet: corrupt"));
-  std::string v2 = bytes;
-  v2[8] = 2;  // the version field
-  std::ofstream(dir / "v2.puppet", std::ios::binary) << v2;
-  CHECK_THROWS_WITH(load_puppet_model((dir / "v2.puppet").string()), Catch::Contains("version 2"));
+  std::string v99 = bytes;
+  v99[8] = 99;  // the version field (this build writes kPuppetModelVersion)
+  std::ofstream(dir / "v99.puppet", std::ios::binary) << v99;
+  CHECK_THROWS_WITH(load_puppet_model((dir / "v99.puppet").string()), Catch::Contains("version 99"));
   CHECK_THROWS_WITH(load_puppet_model((dir / "missing.puppet").string()), Catch::Contains("missing.puppet: puppet model not found"));
 }

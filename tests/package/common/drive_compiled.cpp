@@ -21,6 +21,6 @@ int main() {
   char v[32];
   std::snprintf(v, sizeof v, "%d.%d.%d", PUPPETRY_VERSION_MAJOR, PUPPETRY_VERSION_MINOR, PUPPETRY_VERSION_PATCH);
   const bool ok = found == 1 && idx[0] == 1 && std::strcmp(v, puppetry::version_string()) == 0;
-  std::printf("consumer compiled: puppetry %s: %s\n", v, ok ? "ok" : "FAILED");
+  std::printf("consumer compiled: %s (puppetry %s)\n", ok ? "ok" : "FAILED", v);
   return ok ? 0 : 1;
 }
