@@ -299,7 +299,13 @@ TEST_CASE("stream: 100 000 malformed and valid lines through a pipe keep memory 
   CHECK(s.dropped == 0);
   CHECK(s.oversized > 10000);
   CHECK(msgs.size() < 200);
+#if !defined(PUPPETRY_SANITIZE)
   CHECK(rss_end - rss_warm < 8 * 1024);  // ~140 MB went through
+#else
+  // AddressSanitizer keeps freed blocks in its quarantine (up to 256 MB), so RSS says nothing
+  // about the parser's memory there; the Release run of this test checks it.
+  WARN("RSS bound not checked under the sanitizers (ASan quarantine)");
+#endif
 }
 
 TEST_CASE("stream: next() does not allocate and a burst into a full queue drops the oldest frames counted", "[inputs][stream]") {

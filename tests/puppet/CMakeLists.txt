@@ -14,6 +14,7 @@ endif()
 # The tutorial's embedding snippet (examples/tutorials/embed.cpp) on the shipped demo: within 1
 # point of puppetry-puppet's agreement (issue 13 "Done when").
 if(TARGET puppetry-embed AND TARGET puppetry-puppet)
+  set_property(GLOBAL APPEND PROPERTY PUPPETRY_TEST_TARGETS puppetry-embed puppetry-puppet)  # built by puppetry-tests (the sanitizer trees)
   add_test(NAME tutorial_embed
            COMMAND ${CMAKE_COMMAND} -DEMBED=$<TARGET_FILE:puppetry-embed> -DPUPPET=$<TARGET_FILE:puppetry-puppet>
                    -DDEMO=${PUPPETRY_SOURCE_DIR}/data/demo -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embed-check
