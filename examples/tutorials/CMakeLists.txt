@@ -13,9 +13,3 @@ else()
   message(STATUS "puppetry: nlohmann-json not found; puppetry-embed skipped")
 endif()
 
-# The README's snippet is embed.cpp as written (check_readme.cmake).
-if(PUPPETRY_BUILD_TESTS)
-  add_test(NAME readme_embed_snippet
-           COMMAND ${CMAKE_COMMAND} -DREADME=${PUPPETRY_SOURCE_DIR}/README.md -DEMBED=${CMAKE_CURRENT_SOURCE_DIR}/embed.cpp
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.cmake)
-endif()

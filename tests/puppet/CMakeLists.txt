@@ -20,3 +20,8 @@ if(TARGET puppetry-embed AND TARGET puppetry-puppet)
                    -DDEMO=${PUPPETRY_SOURCE_DIR}/data/demo -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embed-check
                    -P ${PUPPETRY_SOURCE_DIR}/examples/tutorials/check_embed.cmake)
 endif()
+
+# The README's embedding snippet is examples/tutorials/embed.cpp as written (check_readme.cmake).
+add_test(NAME readme_embed_snippet
+         COMMAND ${CMAKE_COMMAND} -DREADME=${PUPPETRY_SOURCE_DIR}/README.md -DEMBED=${PUPPETRY_SOURCE_DIR}/examples/tutorials/embed.cpp
+                 -P ${PUPPETRY_SOURCE_DIR}/examples/tutorials/check_readme.cmake)
