@@ -20,20 +20,7 @@ namespace {
 
 bool have_blender() { return std::system("command -v blender >/dev/null 2>&1") == 0; }
 
-std::string run_capture(const std::string& cmd, int& rc) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) {
-    rc = -1;
-    return out;
-  }
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int st = pclose(p);
-  rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return out;
-}
+using puppetry_test::run_capture;  // tests/support/test_text.hpp
 
 }  // namespace
 

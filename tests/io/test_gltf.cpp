@@ -31,20 +31,8 @@ namespace {
 
 std::string sq(const fs::path& p) { return "'" + p.string() + "'"; }
 
-std::string gltf_run_capture(const std::string& cmd, int& rc) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) {
-    rc = -1;
-    return out;
-  }
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int st = pclose(p);
-  rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return out;
-}
+/// run_capture (tests/support/test_text.hpp) with standard error in the output.
+std::string gltf_run_capture(const std::string& cmd, int& rc) { return puppetry_test::run_capture(cmd + " 2>&1", rc); }
 
 bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0; }
 

@@ -29,12 +29,7 @@ namespace {
 
 using puppetry_test::slurp;  // tests/support/test_text.hpp
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(PUPPETRY_BINARY_DIR) / "tests" / "puppet" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using puppetry_test::fresh_dir;
 
 using puppetry_test::q;
 

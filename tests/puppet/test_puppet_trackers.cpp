@@ -26,12 +26,7 @@ namespace {
 
 using puppetry_test::slurp;  // tests/support/test_text.hpp
 
-fs::path fresh(const std::string& name) {
-  const fs::path d = fs::path(PUPPETRY_BINARY_DIR) / "tests" / "puppet" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using puppetry_test::fresh_dir;
 
 using puppetry_test::q;
 
@@ -57,7 +52,7 @@ TEST_CASE("puppet --tracker mediapipe on the real squats: no confident locomotio
   const fs::path file = puppetry_test::data_dir() / "mediapipe" / "pose_squats_3d.full.json";
   const fs::path path = fs::exists(file) ? file : fs::path();
   PUPPETRY_REQUIRE_DATA(path, "../shared/data/mediapipe/pose_squats_3d.full.json");
-  const fs::path out = fresh("tracker-squats");
+  const fs::path out = fresh_dir("tracker-squats");
   REQUIRE(run("--tracker mediapipe " + q(path) + " --quiet --out " + q(out), out / "log.txt") == 0);
   const auto t = nlohmann::json::parse(slurp(out / "timeline.json"));
   const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
@@ -90,7 +85,7 @@ TEST_CASE("puppet --tracker: a CMU walk as MediaPipe and k4abt takes is recognis
   const fs::path asf_path = cmu / "16" / "16.asf", amc_path = cmu / "16" / "16_15.amc";
   const asf::Asf a = asf::read_asf(asf_path.string());
   const Clip clip = asf::read_amc(a, amc_path.string());
-  const fs::path dir = fresh("tracker-walk");
+  const fs::path dir = fresh_dir("tracker-walk");
   // The project's own conversions: 30 fps, MediaPipe hip-centred y down (JSON lines), k4abt in mm.
   std::vector<double> times;
   mediapipe::write_mediapipe((dir / "walk_mediapipe.jsonl").string(), mediapipe::landmarks_from_clip(clip, 30.0, &times), times,
