@@ -10,6 +10,7 @@
 
 #include <puppetry/control/rig_binding.hpp>
 #include <puppetry/core/pose.hpp>
+#include <puppetry/core/rotation.hpp>
 #include <puppetry/core/skeleton.hpp>
 
 #include <Eigen/Geometry>
@@ -93,9 +94,9 @@ inline AuthoredRig build(const std::string& convention, const Skeleton& cmu, con
     }
     dir.normalize();
     if (axes == Axes::YAlongBone) {
-      wq[static_cast<std::size_t>(i)] = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), dir);
+      wq[static_cast<std::size_t>(i)] = rotation_between(Eigen::Vector3d::UnitY(), dir);
     } else {
-      const Eigen::Quaterniond swing = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), dir);
+      const Eigen::Quaterniond swing = rotation_between(Eigen::Vector3d::UnitX(), dir);
       wq[static_cast<std::size_t>(i)] = swing * Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitX()));
     }
   }

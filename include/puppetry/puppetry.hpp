@@ -14,6 +14,7 @@
 #include <puppetry/core/joint_map.hpp>
 #include <puppetry/core/mediapipe_pose.hpp>
 #include <puppetry/core/pose.hpp>
+#include <puppetry/core/rotation.hpp>
 #include <puppetry/core/skeleton.hpp>
 #include <puppetry/core/tracker_frame.hpp>
 

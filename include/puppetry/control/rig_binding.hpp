@@ -19,6 +19,7 @@
 
 #include <puppetry/core/humanoid.hpp>
 #include <puppetry/core/pose.hpp>
+#include <puppetry/core/rotation.hpp>
 #include <puppetry/core/skeleton.hpp>
 
 #include <Eigen/Core>
@@ -183,7 +184,7 @@ class RigBinding {
         const Eigen::Vector3d dc = pc[static_cast<std::size_t>(cd)] - pc[static_cast<std::size_t>(c)];
         const Eigen::Vector3d dr = pr[static_cast<std::size_t>(d)] - pr[static_cast<std::size_t>(r)];
         if (dc.norm() > 1e-6 && dr.norm() > 1e-6) {
-          delta = Eigen::Quaterniond::FromTwoVectors(dc, dr);
+          delta = rotation_between(dc, dr);
           aim_[static_cast<std::size_t>(r)] = d;
         }
       } else if (r != hips_) {
@@ -248,7 +249,7 @@ class RigBinding {
           const Eigen::Vector3d have = q * (rest_world_rot_[static_cast<std::size_t>(r)].conjugate() *
                                             rest_chord(r, d));
           if (want.squaredNorm() > 1e-12 && have.squaredNorm() > 1e-12)
-            q = Eigen::Quaterniond::FromTwoVectors(have, want) * q;
+            q = rotation_between(have, want) * q;
         }
       }
       q.normalize();

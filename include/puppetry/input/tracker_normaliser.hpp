@@ -21,6 +21,7 @@
 //   TrackerNormaliser  tilt + resampling in one object; NormalisedSource<Source> wraps a source.
 #pragma once
 
+#include <puppetry/core/rotation.hpp>
 #include <puppetry/core/skeleton.hpp>
 #include <puppetry/core/tracker_frame.hpp>
 #include <puppetry/input/skeleton_source.hpp>
@@ -329,7 +330,7 @@ struct TiltCorrection {
       d = -d;
     }
     TiltCorrection c;
-    c.rotation = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    c.rotation = rotation_between(n, Eigen::Vector3d::UnitY()).toRotationMatrix();
     c.translation = Eigen::Vector3d(0, d, 0);  // y' = n.p, height above floor = n.p + d
     return c;
   }
@@ -338,7 +339,7 @@ struct TiltCorrection {
   static TiltCorrection from_up(const Eigen::Vector3d& up, const Eigen::Vector3d& point, double height) {
     if (!(up.norm() > 1e-9) || !up.allFinite()) throw Error("TiltCorrection: degenerate up direction");
     TiltCorrection c;
-    c.rotation = Eigen::Quaterniond::FromTwoVectors(up.normalized(), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    c.rotation = rotation_between(up.normalized(), Eigen::Vector3d::UnitY()).toRotationMatrix();
     c.translation = Eigen::Vector3d(0, height - (c.rotation * point).y(), 0);
     return c;
   }
