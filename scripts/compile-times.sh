@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Compile-time measurement (issue 13 item 4; a script, not a test). Times, with the build's own
 # compiler and Release flags (-O3 -DNDEBUG -std=c++17):
-#   (a) a TU that only drives a character (tests/package/common/drive_character.cpp, or the TU
-#       given as $2) compiled as a program linking puppetry::compiled sees it: PUPPETRY_COMPILED
-#       defined, so the default types are `extern template` — target <= 3 s;
-#       and the same TU without the compiled unit (everything instantiated), for comparison;
+#   (a) a TU that only drives a character (tests/package/common/drive_character.cpp: the engine's
+#       tick over the Character facade, <puppetry/character.hpp>; or the TU given as $2) compiled
+#       as a program linking puppetry::compiled sees it: PUPPETRY_COMPILED defined, so the facade
+#       header only declares (detail/header_only.hpp) — target <= 3 s;
+#       and the same TU header-only (without the compiled unit: the facade defined inline);
 #   (b) the compiled unit itself (every src/*.cpp, i.e. puppetry::compiled) — target <= 15 s.
 # Prints wall and CPU (user+sys) seconds and the load average before and after: on a shared
 # machine the CPU time is the comparable figure. Usage: scripts/compile-times.sh [build-dir] [tu.cpp]

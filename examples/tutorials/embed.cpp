@@ -5,7 +5,8 @@
 #include <adapters/asf/clip_index.hpp>             // clip index -> labelled clips
 #include <adapters/recording/performer_labels.hpp> // performer.tsv labels
 #include <adapters/recording/recording.hpp>        // tracker recordings
-#include <puppetry/puppetry.hpp>
+#include <puppetry/build/build_puppet.hpp>         // offline: clips + takes -> model
+#include <puppetry/character.hpp>                  // runtime: the Character facade
 #include <cstdio>
 
 int main(int argc, char** argv) try {
@@ -17,19 +18,18 @@ int main(int argc, char** argv) try {
   FrameSequence take = recording::read_recording(demo + "/mimicry.jsonl").sequence();
   sources.takes.push_back(labelled_take(take, "mimicry", recording::read_performer_labels(demo + "/mimicry.tsv"), puppet_motions()));
   const std::shared_ptr<const PuppetModel> model = build_puppet(sources, PuppetConfig{});
-  // Runtime: one Controller per character; update() per tracker frame allocates nothing.
-  Controller<PuppetRecogniser> character(model->character, model->library, model->recogniser(), model->controller_options());
+  // Runtime: one Character per character; update() per tracker frame allocates nothing.
+  Character character(model);
   FrameSequence live = recording::read_recording(demo + "/performer.jsonl").sequence();
-  std::vector<TrackerFrame> frames;  // stand in for the engine's tracker callback
-  std::vector<std::uint8_t> gap;     // 1: a frame after a tracking gap
+  std::vector<TrackerFrame> frames;  std::vector<std::uint8_t> gap;  // the engine's tracker stand-in; gap[k]: after a gap
   read_tracker_frames(live, frames, gap);
   const auto script = recording::read_performer_labels(demo + "/performer.tsv");
   int agree = 0, scored = 0;
   for (std::size_t k = 0; k < frames.size(); ++k) {
-    if (gap[k] && k > 0) character.recogniser().reset();
+    if (gap[k] && k > 0) character.reset_tracking();
     const CharacterState& s = character.update(frames[k], k ? frames[k].time - frames[k - 1].time : 1.0 / 30);  // s.pose: the rig's pose
     const Mode mode = s.calibrated ? s.intention.mode : Mode::DM;
-    const std::string motion = mode == Mode::DM ? "-" : model->motions[s.intention.motion];
+    const std::string& motion = character.motion_name(mode == Mode::DM ? -1 : s.intention.motion);
     for (const auto& l : script)
       if (frames[k].time >= l.t0 && frames[k].time < l.t1) {
         ++scored;

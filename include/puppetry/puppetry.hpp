@@ -53,6 +53,7 @@
 #include <puppetry/control/action_controller.hpp>
 #include <puppetry/control/character_events.hpp>
 #include <puppetry/control/character_output.hpp>
+#include <puppetry/control/character_state.hpp>
 #include <puppetry/control/clip_player.hpp>
 #include <puppetry/control/composer.hpp>
 #include <puppetry/control/controller.hpp>
@@ -74,3 +75,7 @@
 #include <puppetry/build/puppet_model.hpp>
 #include <puppetry/build/puppet_motions.hpp>
 #include <puppetry/build/puppet_sources.hpp>
+
+// the facade: one character over a built model (Controller behind a pointer), and the saved model
+#include <puppetry/character.hpp>
+#include <puppetry/io/puppet_model_io.hpp>

@@ -7,8 +7,14 @@
 set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(_common -DPUPPETRY_SOURCE=${PUPPETRY_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
             -DCXX=${CMAKE_CXX_COMPILER} -DCOMMON=${CMAKE_CURRENT_SOURCE_DIR}/common)
+# package_installed also builds the README's embedding snippet against the installed package and
+# checks its demo agreement against puppetry-puppet's (when the puppet is built).
+set(_embed)
+if(TARGET puppetry-puppet)
+  set(_embed -DEMBED_SOURCE=${PUPPETRY_SOURCE_DIR}/examples/tutorials/embed.cpp -DPUPPET=$<TARGET_FILE:puppetry-puppet>)
+endif()
 add_test(NAME package_installed
-  COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=installed -DWORK=${_work}/installed
+  COMMAND ${CMAKE_COMMAND} ${_common} ${_embed} -DMODE=installed -DWORK=${_work}/installed
           -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer_installed -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 add_test(NAME package_add_subdirectory
   COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=subdirectory -DWORK=${_work}/subdirectory

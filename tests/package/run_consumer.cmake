@@ -1,5 +1,6 @@
 # Runs one packaging test (see CMakeLists.txt). Inputs: MODE (installed|subdirectory),
-# PUPPETRY_SOURCE, CONSUMER, COMMON, WORK, GENERATOR, CXX.
+# PUPPETRY_SOURCE, CONSUMER, COMMON, WORK, GENERATOR, CXX; installed mode also EMBED_SOURCE (the
+# README snippet, examples/tutorials/embed.cpp) and PUPPET (puppetry-puppet, the agreement to match).
 function(step what)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -9,6 +10,13 @@ function(step what)
   set(step_output "${out}${err}" PARENT_SCOPE)
 endfunction()
 
+if(MODE STREQUAL "installed" AND EMBED_SOURCE AND PUPPET)
+  # The README snippet, built against the installed package: the same agreement as the puppet.
+  step("README snippet against the installed package" ${CMAKE_COMMAND} -DEMBED=${WORK}/consumer-build/readme_embed
+       -DPUPPET=${PUPPET} -DDEMO=${PUPPETRY_SOURCE}/data/demo -DOUT=${WORK}/embed-check
+       -P ${PUPPETRY_SOURCE}/examples/tutorials/check_embed.cmake)
+  message("${step_output}")
+endif()
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 set(gen -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release)
@@ -35,7 +43,7 @@ if(MODE STREQUAL "installed")
   # The consumer must find the installed package, not the source tree or a build tree.
   step("configure consumer" ${CMAKE_COMMAND} -S ${CONSUMER} -B ${WORK}/consumer-build ${gen}
        -DCMAKE_PREFIX_PATH=${prefix} -DEXPECTED_PREFIX=${prefix} -DCOMMON=${COMMON}
-       -DDEMO_DATA=${PUPPETRY_SOURCE}/data/demo
+       -DDEMO_DATA=${PUPPETRY_SOURCE}/data/demo -DEMBED_SOURCE=${EMBED_SOURCE}
        -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
   message("${step_output}")
 else()
@@ -55,5 +63,12 @@ if(MODE STREQUAL "installed")
       message(FATAL_ERROR "the ${prog} consumer program did not report success")
     endif()
   endforeach()
+endif()
+if(MODE STREQUAL "installed" AND EMBED_SOURCE AND PUPPET)
+  # The README snippet, built against the installed package: the same agreement as the puppet.
+  step("README snippet against the installed package" ${CMAKE_COMMAND} -DEMBED=${WORK}/consumer-build/readme_embed
+       -DPUPPET=${PUPPET} -DDEMO=${PUPPETRY_SOURCE}/data/demo -DOUT=${WORK}/embed-check
+       -P ${PUPPETRY_SOURCE}/examples/tutorials/check_embed.cmake)
+  message("${step_output}")
 endif()
 file(REMOVE_RECURSE ${WORK})

@@ -9,6 +9,7 @@
 
 #include <puppetry/build/build_puppet.hpp>
 #include <puppetry/build/performer_take.hpp>
+#include <puppetry/character.hpp>
 #include <puppetry/control/controller.hpp>
 #include <puppetry/io/puppet_model_io.hpp>
 #include <puppetry/recognition/paper/combination_table.hpp>
@@ -251,4 +252,82 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
   std::ofstream(dir / "v99.puppet", std::ios::binary) << v99;
   CHECK_THROWS_WITH(load_puppet_model((dir / "v99.puppet").string()), Catch::Contains("version 99"));
   CHECK_THROWS_WITH(load_puppet_model((dir / "missing.puppet").string()), Catch::Contains("missing.puppet: puppet model not found"));
+}
+
+TEST_CASE("Character (the facade): the same character as its Controller, both methods, allocation-free per frame",
+          "[puppet][build][character][alloc]") {
+  const Performer perf = demo_performer();
+  for (PuppetMethod method : {PuppetMethod::Default, PuppetMethod::Paper}) {
+    const auto model = demo_model(method);
+    Character character(model);
+    REQUIRE((character.controller() != nullptr) == (method == PuppetMethod::Default));
+    REQUIRE((character.paper_controller() != nullptr) == (method == PuppetMethod::Paper));
+    REQUIRE(character.skeleton().size() == model->character.size());
+    CHECK(&character.model() == model.get());
+    CHECK(character.motion_name(-1) == "-");
+    CHECK(character.motion_name(static_cast<int>(model->motions.size())) == "-");
+    for (std::size_t m = 0; m < model->motions.size(); ++m) CHECK(character.motion_name(static_cast<int>(m)) == model->motions[m]);
+    // the Controller the facade hides, driven by hand: the same decisions and pose every frame
+    auto compare = [&](auto& ctl) {
+      int same = 0, moving = 0;
+      for (std::size_t k = 0; k < perf.frames.size(); ++k) {
+        if (perf.reset[k] && k > 0) {
+          ctl.recogniser().reset();
+          character.reset_tracking();
+        }
+        const double dt = k ? perf.frames[k].time - perf.frames[k - 1].time : 1.0 / 30;
+        const CharacterState& a = ctl.update(perf.frames[k], dt);
+        const CharacterState& b = character.update(perf.frames[k], dt);
+        bool eq = a.mode == b.mode && a.motion == b.motion && a.clip == b.clip && a.calibrated == b.calibrated &&
+                  a.pose.root == b.pose.root && a.pose.size() == b.pose.size();
+        for (int j = 0; eq && j < a.pose.size(); ++j) eq = a.pose.local[j].coeffs() == b.pose.local[j].coeffs();
+        same += eq;
+        moving += b.mode != Mode::DM;
+      }
+      CHECK(same == static_cast<int>(perf.frames.size()));
+      CHECK(moving > 100);
+    };
+    if (method == PuppetMethod::Paper) {
+      Controller<PaperPuppetRecogniser> ctl(model->character, model->library, model->paper_recogniser(), model->controller_options());
+      compare(ctl);
+    } else {
+      Controller<PuppetRecogniser> ctl(model->character, model->library, model->recogniser(), model->controller_options());
+      compare(ctl);
+    }
+    // outputs into the caller's spans, and no allocation in update / advance / write_transforms
+    const int n = character.skeleton().size();
+    std::vector<JointTransform<float>> local(static_cast<std::size_t>(n)), world(static_cast<std::size_t>(n));
+    std::vector<JointTransform<double>> world_d(static_cast<std::size_t>(n));
+    Character again(model);
+    for (std::size_t k = 0; k < 60; ++k) again.update(perf.frames[k]);
+    const long long before = alloc_hook::allocation_count();
+    for (std::size_t k = 60; k < perf.frames.size(); ++k) {
+      again.update(perf.frames[k]);
+      again.advance(1.0 / 90);
+      again.advance(1.0 / 90);
+      again.write_transforms(local.data(), world.data(), n);
+      again.write_transforms(nullptr, world_d.data(), n, OutputSpace::Root);
+    }
+    CHECK(alloc_hook::allocation_count() - before == 0);
+    for (int j = 0; j < n; ++j) {
+      CHECK(world[static_cast<std::size_t>(j)].position.allFinite());
+      CHECK(std::abs(world[static_cast<std::size_t>(j)].rotation.norm() - 1.0f) < 1e-4f);
+    }
+    CHECK_THROWS_AS(again.write_transforms(local.data(), world.data(), n - 1), Error);
+  }
+  CHECK_THROWS_AS(Character(nullptr), Error);
+  // a saved model drives a facade character as the built one does
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(PUPPETRY_BINARY_DIR) / "tests" / "puppet" / "model_io";
+  fs::create_directories(dir);
+  const std::string file = (dir / "facade.puppet").string();
+  save_puppet_model(*demo_model(), file);
+  Character built(demo_model()), loaded(load_puppet_model(file));
+  int same = 0;
+  for (std::size_t k = 0; k < perf.frames.size(); ++k) {
+    const CharacterState& a = built.update(perf.frames[k]);
+    const CharacterState& b = loaded.update(perf.frames[k]);
+    same += a.mode == b.mode && a.motion == b.motion && a.pose.root == b.pose.root;
+  }
+  CHECK(same == static_cast<int>(perf.frames.size()));
 }

@@ -13,6 +13,15 @@ endforeach()
 if(NOT DEFINED JOBS)
   set(JOBS 2)
 endif()
+# A tree configured with another compiler is started afresh (CMake cannot switch compilers).
+if(EXISTS ${TREE}/CMakeCache.txt)
+  file(STRINGS ${TREE}/CMakeCache.txt _cached REGEX "^CMAKE_CXX_COMPILER:")
+  string(REGEX REPLACE "^[^=]*=" "" _cached "${_cached}")
+  if(NOT _cached STREQUAL CXX)
+    message(STATUS "sanitizer tree ${TREE}: compiler ${_cached} -> ${CXX}, starting afresh")
+    file(REMOVE_RECURSE ${TREE})
+  endif()
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${TREE} -DCMAKE_CXX_COMPILER=${CXX}
                         -DCMAKE_BUILD_TYPE= "-DCMAKE_CXX_FLAGS=-O1 -g1 -fno-omit-frame-pointer"
                         -DPUPPETRY_TEST_SANITIZERS=OFF -DPUPPETRY_BUILD_BENCHMARKS=OFF -DPUPPETRY_INSTALL=OFF ${FLAGS}

@@ -34,6 +34,7 @@
 #include <puppetry/control/action_controller.hpp>
 #include <puppetry/control/character_events.hpp>
 #include <puppetry/control/character_output.hpp>
+#include <puppetry/control/character_state.hpp>
 #include <puppetry/control/clip_player.hpp>
 #include <puppetry/control/composer.hpp>
 #include <puppetry/control/environment.hpp>
@@ -141,35 +142,6 @@ struct ControllerOptions {
   /// Foot contact where the performer drives a leg: in contact below `contact_lift` m above the
   /// calibrated floor (character scale), out of contact above 1.5 x that (hysteresis).
   double contact_lift = 0.04;
-};
-
-/// Where write_transforms() puts the root: the world, or the character's root transform
-/// (model space: the navigation root on the floor at the origin, facing +Z).
-enum class OutputSpace : std::uint8_t { World, Root };
-
-/// What update() / advance() return: the character for this call. Fixed-capacity storage
-/// (kMaxCharacterJoints): copying a CharacterState never allocates.
-struct CharacterState {
-  double time = 0.0;                        ///< the controller's clock: the sum of the time advanced
-  FixedPose pose;                           ///< world pose (root position + local rotations)
-  JointArray<Eigen::Vector3d> positions;    ///< world joint positions (FK of pose)
-  JointArray<Eigen::Quaterniond> orientations;  ///< world joint rotations (FK of pose)
-  Eigen::Vector3d root_position = Eigen::Vector3d::Zero();  ///< navigation root on the floor (the player's)
-  double root_yaw = 0.0;                    ///< navigation heading, radians about +Y
-  RootMotion<double> root_delta;            ///< change of the navigation root over this call (see RootMotion)
-  Mode mode = Mode::DM;
-  int motion = -1, clip = -1;
-  double clip_time = 0.0;
-  BodyPartMask performer_parts = kAllBodyParts;
-  JointArray<double> weights;               ///< per joint: 1 = performer, 0 = clip
-  EventBuffer events;                       ///< object events of this call
-  CharacterEventBuffer character_events;    ///< every event of this call (character_events.hpp)
-  bool contact[2] = {true, true};           ///< left, right foot on the floor
-  bool airborne = false;                    ///< between a TakeOff and its Landing
-  Intention raw, intention;                 ///< recogniser output, and after the stability filter
-  double stoop = 0.0;                       ///< m the head was lowered for ceilings
-  double extrapolated = 0.0;                ///< s the performer was extrapolated past the last tracker frame
-  bool calibrated = false;
 };
 
 template <class R>

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <puppetry/build/puppet_model.hpp>
+#include <puppetry/detail/header_only.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -190,7 +191,14 @@ inline std::array<std::uint32_t, 5> header() {
 }  // namespace model_io
 
 /// Writes `model` to `path` (binary, version kPuppetModelVersion). Throws naming the file.
-inline void save_puppet_model(const PuppetModel& model, const std::string& path) {
+void save_puppet_model(const PuppetModel& model, const std::string& path);
+/// Reads a model written by save_puppet_model. A file of another version or another build's
+/// field layout is an error that says to rebuild the model (build_puppet), never a misread.
+std::shared_ptr<const PuppetModel> load_puppet_model(const std::string& path);
+
+#if PUPPETRY_DEFINITIONS
+/// Writes `model` to `path` (binary, version kPuppetModelVersion). Throws naming the file.
+PUPPETRY_FUNC void save_puppet_model(const PuppetModel& model, const std::string& path) {
   model_io::Writer w;
   w.bytes(model_io::kMagic, sizeof model_io::kMagic);
   auto h = model_io::header();
@@ -205,7 +213,7 @@ inline void save_puppet_model(const PuppetModel& model, const std::string& path)
 
 /// Reads a model written by save_puppet_model. A file of another version or another build's
 /// field layout is an error that says to rebuild the model (build_puppet), never a misread.
-inline std::shared_ptr<const PuppetModel> load_puppet_model(const std::string& path) {
+PUPPETRY_FUNC std::shared_ptr<const PuppetModel> load_puppet_model(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(path + ": puppet model not found");
   std::stringstream ss;
@@ -241,5 +249,7 @@ inline std::shared_ptr<const PuppetModel> load_puppet_model(const std::string& p
       throw Error(path + ": corrupt clip map");
   return m;
 }
+
+#endif  // PUPPETRY_DEFINITIONS
 
 }  // namespace puppetry

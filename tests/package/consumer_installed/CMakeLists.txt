@@ -38,5 +38,12 @@ target_compile_definitions(formats PRIVATE "DEMO_DATA=\"${DEMO_DATA}\"")
 # COMPONENTS compiled: the static library with the default types instantiated once.
 add_executable(drive_compiled ${COMMON}/drive_compiled.cpp)
 target_link_libraries(drive_compiled PRIVATE puppetry::compiled)
+# The README's embedding snippet as written (examples/tutorials/embed.cpp, EMBED_SOURCE), against
+# the installed package; run_consumer.cmake runs it on data/demo and compares its agreement with
+# puppetry-puppet's (examples/tutorials/check_embed.cmake: within 1 point).
+if(EMBED_SOURCE)
+  add_executable(readme_embed ${EMBED_SOURCE})
+  target_link_libraries(readme_embed PRIVATE puppetry::formats puppetry::compiled)
+endif()
 add_custom_target(run_consumer COMMAND core_only COMMAND with_json COMMAND formats COMMAND drive_compiled
                   DEPENDS core_only with_json formats drive_compiled)
