@@ -3,12 +3,18 @@
 // scripted performer recording with its ground truth. Deterministic: running it again
 // reproduces the shipped files byte for byte (tests/demo checks this).
 //
-//   puppetry-author [--out DIR] [--check DIR] [--stats]
+//   puppetry-author [--out DIR] [--check DIR] [--stats] [--rigs DIR]
 //     --out DIR    write the material into DIR (default: data/demo)
 //     --check DIR  compare the material with the files in DIR; exit 1 on any difference
 //     --stats      print per-clip statistics (frames, root rise, heading change, speed)
+//     --rigs DIR   write the engine-style rigs of the demo character instead (glTF 2.0 binary:
+//                  DIR/mixamo_rig.glb, vrm_rig.glb, unreal_rig.glb; needs TinyGLTF, docs/rigs.md)
 #include "demo_material.hpp"
+#if PUPPETRY_HAVE_TINYGLTF
+#include "engine_rig_files.hpp"
+#endif
 
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -17,19 +23,33 @@
 
 int main(int argc, char** argv) {
   using namespace puppetry::author;
-  std::string out = "data/demo", check;
+  std::string out = "data/demo", check, rigs;
   bool stats = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--check" && i + 1 < argc) check = argv[++i];
     else if (a == "--stats") stats = true;
+    else if (a == "--rigs" && i + 1 < argc) rigs = argv[++i];
     else {
-      std::fprintf(stderr, "usage: puppetry-author [--out DIR] [--check DIR] [--stats]\n");
+      std::fprintf(stderr, "usage: puppetry-author [--out DIR] [--check DIR] [--stats] [--rigs DIR]\n");
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
   try {
+    if (!rigs.empty()) {
+#if PUPPETRY_HAVE_TINYGLTF
+      const auto files = write_engine_rig_files(rigs);
+      const auto authored = engine_rigs();
+      for (std::size_t k = 0; k < files.size(); ++k)
+        std::printf("puppetry-author: wrote %s (glTF 2.0 binary: %s-style rig, %d joints, %ju bytes)\n", files[k].string().c_str(),
+                    authored[k].convention.c_str(), authored[k].rig.size(), static_cast<std::uintmax_t>(std::filesystem::file_size(files[k])));
+      return 0;
+#else
+      std::fprintf(stderr, "puppetry-author: --rigs needs glTF support (built without TinyGLTF, Debian libtinygltf-dev)\n");
+      return 1;
+#endif
+    }
     if (!check.empty()) {
       int bad = 0;
       std::size_t total = 0;

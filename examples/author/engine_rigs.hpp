@@ -3,7 +3,7 @@
 // rig (VRM 1.0 bone names, T-pose, no rest rotation: VRM's own rule) and an Unreal-mannequin-
 // style rig (pelvis / spine_01 / upperarm_l ..., arms in the mannequin's A-pose, +X along each
 // bone with a roll, a floor-level `root` turned -90° about X as Z-up exports have it, an
-// unbound twist bone). Each joint sits at the CMU skeleton's corresponding joint (so the rigs
+// unbound twist bone). Each rig stands on its floor (y = 0) at rest. Each joint sits at the CMU skeleton's corresponding joint (so the rigs
 // have the character's proportions), none is a renamed copy: names, hierarchy, rest pose and
 // bone axes are the convention's. Used by the rig tests and written out by puppetry-author.
 #pragma once
@@ -15,6 +15,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -72,6 +73,13 @@ inline AuthoredRig build(const std::string& convention, const Skeleton& cmu, con
     if (!pn.empty() && parent[static_cast<std::size_t>(i)] < 0)
       throw Error("engine rig '" + convention + "': parent '" + pn + "' of '" + rows[static_cast<std::size_t>(i)].name + "' not defined before it");
   }
+  // The rig stands on its floor (y = 0) at rest, as engine characters do: lifted so the lowest
+  // joint or bone tip of the (posed) CMU skeleton is at y = 0; a "floor" joint stays at the origin.
+  double lowest = 0;
+  for (int j = 0; j < cmu.size(); ++j)
+    lowest = std::min({lowest, p[static_cast<std::size_t>(j)].y(), tip_position(cmu, j, p.data(), q.data()).y()});
+  for (int i = 0; i < n; ++i)
+    if (rows[static_cast<std::size_t>(i)].at != "floor") wp[static_cast<std::size_t>(i)].y() -= lowest;
   // World rest rotation of each joint: its bone direction is towards its first child (a leaf keeps
   // its parent's direction).
   std::vector<Eigen::Quaterniond> wq(static_cast<std::size_t>(n), Eigen::Quaterniond::Identity());

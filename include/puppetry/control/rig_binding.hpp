@@ -196,6 +196,18 @@ class RigBinding {
       }
       delta_inv_[static_cast<std::size_t>(r)] = delta.conjugate();
     }
+    // The rig's feet (the joints bound to the character's humanoid leftFoot / rightFoot, the
+    // controller's foot 0 / 1) and their rest heights (a rig's rest pose stands on its floor).
+    feet_[0] = feet_[1] = -1;
+    HumanoidMap character_bones{};
+    character_bones.fill(-1);
+    if (detect_humanoid_convention_or_none(skel_, character_bones))
+      for (int side = 0; side < 2; ++side) {
+        const int cf = character_bones[static_cast<std::size_t>(side == 0 ? HumanoidBone::leftFoot : HumanoidBone::rightFoot)];
+        for (int r = 0; r < nr && cf >= 0; ++r)
+          if (bound_[static_cast<std::size_t>(r)] == cf) feet_[side] = r;
+        foot_rest_height_[side] = feet_[side] >= 0 ? pr[static_cast<std::size_t>(feet_[side])].y() : 0.0;
+      }
     const double hc = pc[0].y(), hr = pr[static_cast<std::size_t>(hips_)].y();
     scale_ = hc > 1e-6 && hr > 1e-6 ? hr / hc : 1.0;
     cp_.resize(static_cast<std::size_t>(nc));
@@ -213,6 +225,22 @@ class RigBinding {
   int bound(int r) const { return bound_[static_cast<std::size_t>(r)]; }
   /// Root translation scale: rig hip height / character hip height at rest.
   double scale() const { return scale_; }
+
+  /// Rig joint bound to character joint c, or -1.
+  int rig_joint(int c) const {
+    for (int r = 0; r < rig_.size(); ++r)
+      if (bound_[static_cast<std::size_t>(r)] == c) return r;
+    return -1;
+  }
+  /// The rig's foot bone for foot `side` (0 left, 1 right: CharacterEvent::foot): the rig joint
+  /// bound to the character's humanoid leftFoot / rightFoot, -1 when unbound.
+  int foot(int side) const { return side == 0 || side == 1 ? feet_[side] : -1; }
+  /// Rig-space contact query after apply(): how far the rig's foot bone is above its rest height
+  /// (metres, the rig's world +Y; 0 = where it stands at rest on the floor). 0 when unbound.
+  double foot_lift(int side) const {
+    const int f = foot(side);
+    return f < 0 ? 0.0 : rp_[static_cast<std::size_t>(f)].y() - foot_rest_height_[side];
+  }
 
   /// A RigPose sized for the rig (offline: allocates), holding the rest pose.
   RigPose pose() const {
@@ -266,6 +294,16 @@ class RigBinding {
   const std::vector<Eigen::Vector3d>& world_positions() const { return rp_; }
 
  private:
+  /// The character's humanoid bones when its names follow a known convention (false otherwise).
+  static bool detect_humanoid_convention_or_none(const Skeleton& s, HumanoidMap& out) {
+    try {
+      out = humanoid_bones(s);
+      return true;
+    } catch (const Error&) {
+      return false;
+    }
+  }
+
   static void forward_kinematics_all(const Skeleton& s, const Pose& p, std::vector<Eigen::Vector3d>& out) {
     std::vector<Eigen::Quaterniond> q(static_cast<std::size_t>(s.size()));
     forward_kinematics(s, p, out.data(), q.data());
@@ -311,6 +349,8 @@ class RigBinding {
   std::vector<int> bound_, aim_;
   std::vector<Eigen::Quaterniond> delta_inv_, rest_world_rot_;
   int hips_ = -1;
+  int feet_[2] = {-1, -1};
+  double foot_rest_height_[2] = {0.0, 0.0};
   double scale_ = 1.0;
   std::vector<Eigen::Vector3d> cp_, rp_;
   std::vector<Eigen::Quaterniond> cq_, rq_;
