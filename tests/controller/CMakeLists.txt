@@ -1,3 +1,8 @@
+# The rig tests read the engine rigs back from .glb files (adapters/gltf) when TinyGLTF is found.
+set(_controller_libs)
+if(TARGET puppetry::gltf)
+  set(_controller_libs puppetry::gltf)
+endif()
 puppetry_add_test(NAME test_controller SOURCES
   test_two_bone_ik.cpp
   test_retarget.cpp
@@ -9,4 +14,4 @@ puppetry_add_test(NAME test_controller SOURCES
   test_runtime.cpp
   test_real_data.cpp
   test_intention_filter.cpp
-  test_rig_binding.cpp)
+  test_rig_binding.cpp LIBS ${_controller_libs})

@@ -1,10 +1,18 @@
 // tests/controller: RigBinding drives Mixamo-, VRM- and Unreal-style rigs (authored by
-// examples/author/engine_rigs.hpp in each convention's names, rest pose and bone axes) from the
-// CMU-named demo character: hands, feet and head land where the CMU character's do, every frame
-// of every shipped demo clip and of the demo performer driving the character (DM).
+// examples/author/engine_rigs.hpp in each convention's names, rest pose and bone axes, written
+// as .glb by the call `puppetry-author --rigs` makes and read back by adapters/gltf/rig.hpp) from
+// the CMU-named demo character: hands, feet and head land where the CMU character's do, every
+// frame of every shipped demo clip and of the demo performer driving the character (DM); the
+// character's foot contacts, take-offs and landings on the scripted demo land on each rig's feet.
 #include <adapters/asf/asf.hpp>
+#include <adapters/asf/clip_index.hpp>
+#include <adapters/recording/performer_labels.hpp>
 #include <adapters/recording/recording.hpp>
 #include <author/engine_rigs.hpp>
+#if PUPPETRY_HAVE_TINYGLTF
+#include <adapters/gltf/rig.hpp>
+#include <author/engine_rig_files.hpp>
+#endif
 #include <puppetry/control/controller.hpp>
 #include <puppetry/control/rig_binding.hpp>
 #include <puppetry/input/skeleton_source.hpp>
@@ -14,9 +22,16 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
+#include <map>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 namespace {
 
@@ -79,8 +94,79 @@ double worst_error(RigBinding& b, const author::AuthoredRig& r, const std::vecto
   return worst;
 }
 
+/// The three rigs as an engine gets them: written by author::write_engine_rig_files (what
+/// `puppetry-author --rigs DIR` runs) into a fresh temporary folder and read back with
+/// gltf::read_rig_glb; the bone tables (names only) from the authored rigs. Without TinyGLTF,
+/// the rigs as authored in code (a WARN says so).
 std::vector<author::AuthoredRig> rigs(const Skeleton& cmu) {
+#if PUPPETRY_HAVE_TINYGLTF
+  static const std::vector<author::AuthoredRig> from_files = [] {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("puppetry_test_rig_files_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    const auto files = author::write_engine_rig_files(dir);
+    std::vector<author::AuthoredRig> out = author::engine_rigs();
+    REQUIRE(files.size() == out.size());
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      REQUIRE(files[k].filename().string() == out[k].convention + "_rig.glb");
+      const EngineRig authored = out[k].rig;
+      out[k].rig = gltf::read_rig_glb(files[k].string());
+      // the file holds the authored rig: same joints, parents, rest transforms
+      REQUIRE(out[k].rig.names == authored.names);
+      REQUIRE(out[k].rig.parents == authored.parents);
+      for (int j = 0; j < authored.size(); ++j) {
+        REQUIRE((out[k].rig.rest_translation[static_cast<std::size_t>(j)] - authored.rest_translation[static_cast<std::size_t>(j)]).norm() < 1e-9);
+        REQUIRE(out[k].rig.rest_rotation[static_cast<std::size_t>(j)].angularDistance(authored.rest_rotation[static_cast<std::size_t>(j)]) < 1e-9);
+      }
+    }
+    std::filesystem::remove_all(dir);
+    return out;
+  }();
+  // the files are the demo character's rigs: the skeleton the tests read from demo.asf (to the
+  // ASF file's printed digits: measured 2.8e-8 m)
+  const Skeleton& demo = author::demo_character().skeleton;
+  REQUIRE(demo.names == cmu.names);
+  for (int j = 0; j < cmu.size(); ++j)
+    REQUIRE((demo.offsets[static_cast<std::size_t>(j)] - cmu.offsets[static_cast<std::size_t>(j)]).norm() < 1e-6);
+  return from_files;
+#else
+  WARN("built without TinyGLTF: the rigs are bound as authored in code, not read back from .glb files");
   return {author::mixamo_style_rig(cmu), author::vrm_style_rig(cmu), author::unreal_style_rig(cmu)};
+#endif
+}
+
+/// What the controller gave on each calibrated frame of a run over the demo performer.
+struct PerformerRun {
+  std::vector<Pose> poses;
+  std::vector<std::array<bool, 2>> contact;
+  std::vector<char> airborne;
+  std::vector<std::pair<std::size_t, CharacterEvent>> events;  ///< (frame, event): foot, take-off, landing
+};
+
+template <class Recogniser>
+PerformerRun run_demo_performer(const Skeleton& cmu, const MotionLibrary& lib, Recogniser rec) {
+  const recording::Recording recorded = recording::read_recording((kDemo / "performer.jsonl").string());
+  FrameSequence seq = recorded.sequence();
+  MappedSource<FrameSequence> mapped(seq);
+  NormalisedSource<MappedSource<FrameSequence>> in(mapped);
+  Controller<Recogniser> ctl(cmu, lib, std::move(rec));
+  PerformerRun run;
+  TrackerFrame f;
+  double last = 0;
+  bool first = true;
+  while (in.next(f)) {
+    const CharacterState& s = ctl.update(f, first ? 1.0 / 30 : f.time - last);
+    first = false;
+    last = f.time;
+    if (!s.calibrated) continue;
+    for (const CharacterEvent& e : s.character_events)
+      if (e.type == CharacterEventType::FootContactBegin || e.type == CharacterEventType::FootContactEnd ||
+          e.type == CharacterEventType::TakeOff || e.type == CharacterEventType::Landing)
+        run.events.push_back({run.poses.size(), e});
+    run.poses.push_back(s.pose);
+    run.contact.push_back({s.contact[0], s.contact[1]});
+    run.airborne.push_back(s.airborne);
+  }
+  return run;
 }
 
 /// Every frame of every shipped demo clip.
@@ -182,24 +268,10 @@ TEST_CASE("rig binding: a VRM rig (T-pose, no rest rotations) takes the characte
 
 TEST_CASE("rig binding: the demo performer driving the character (DM) reaches the rigs", "[rig]") {
   const asf::Asf a = asf::read_asf((kDemo / "demo.asf").string());
-  const recording::Recording rec = recording::read_recording((kDemo / "performer.jsonl").string());
-  FrameSequence seq = rec.sequence();
-  MappedSource<FrameSequence> mapped(seq);
-  NormalisedSource<MappedSource<FrameSequence>> in(mapped);
   MotionLibrary lib;
   Clip idle = asf::read_amc(a, (kDemo / "demo_01.amc").string());
   lib.add_motion("idle", {idle});
-  Controller<ScriptedRecogniser> ctl(a.skeleton, lib, ScriptedRecogniser());  // DM throughout
-  std::vector<Pose> poses;
-  TrackerFrame f;
-  double last = 0;
-  bool first = true;
-  while (in.next(f)) {
-    const CharacterState& s = ctl.update(f, first ? 1.0 / 30 : f.time - last);
-    first = false;
-    last = f.time;
-    if (s.calibrated) poses.push_back(s.pose);
-  }
+  const std::vector<Pose> poses = run_demo_performer(a.skeleton, lib, ScriptedRecogniser()).poses;  // DM throughout
   REQUIRE(poses.size() > 1000);
   for (const auto& r : rigs(a.skeleton)) {
     RigBinding b(a.skeleton, r.rig, r.bones);
@@ -244,4 +316,106 @@ TEST_CASE("rig binding: a missing or unbound bone is a clear error", "[rig]") {
   bad = r.bones;
   bad.push_back({"rhumerus", "leftUpperArm"});
   CHECK_THROWS_WITH(RigBinding(a.skeleton, r.rig, bad), Catch::Contains("bound twice"));
+}
+
+TEST_CASE("rig binding: the character's foot contacts, take-offs and landings land on each rig's feet", "[rig][contacts]") {
+  // The demo performer with the character following the script's truth (data/demo/performer.tsv:
+  // MC walks and runs with the clips' contacts, a jump_low with its take-off and landing, HC with
+  // the performer's arm, DM with the performer's feet), every demo clip in the library.
+  const asf::Asf a = asf::read_asf((kDemo / "demo.asf").string());
+  std::map<std::string, std::vector<Clip>> by_motion;
+  for (const auto& c : asf::read_labelled_clips((kDemo / "INDEX.tsv").string())) by_motion[c.row_class].push_back(c.clip);
+  MotionLibrary lib;
+  std::map<std::string, int> motion;
+  for (auto& [name, clips] : by_motion) motion[name] = lib.add_motion(name, clips);
+  std::vector<ScriptedRecogniser::Step> steps;
+  for (const auto& l : recording::read_performer_labels((kDemo / "performer.tsv").string())) {
+    ScriptedRecogniser::Step st;
+    st.until = l.t1;
+    if (l.mode == "MC") st.intention = ScriptedRecogniser::mc(motion.at(l.motion));
+    if (l.mode == "HC") {
+      BodyPartMask parts = 0;
+      std::stringstream ss(l.user_parts);
+      for (std::string p; std::getline(ss, p, ',');) parts |= BodyPartMask(1u << body_part_from_name(p));
+      st.intention = ScriptedRecogniser::hc(motion.at(l.motion), parts);
+    }
+    steps.push_back(st);
+  }
+  const PerformerRun run = run_demo_performer(a.skeleton, lib, ScriptedRecogniser(steps));
+  REQUIRE(run.poses.size() > 1000);
+  int begins = 0, ends = 0, take_offs = 0, landings = 0;
+  for (const auto& [k, e] : run.events) {
+    begins += e.type == CharacterEventType::FootContactBegin;
+    ends += e.type == CharacterEventType::FootContactEnd;
+    take_offs += e.type == CharacterEventType::TakeOff;
+    landings += e.type == CharacterEventType::Landing;
+  }
+  WARN("character: " << begins << " contact begins, " << ends << " ends, " << take_offs << " take-offs, " << landings
+                     << " landings over " << run.poses.size() << " frames");
+  CHECK(begins >= 60);  // walks and runs: many steps (measured 76 and 76)
+  CHECK(ends >= 60);
+  CHECK(take_offs >= 1);  // the scripted jump_low
+  CHECK(landings == take_offs);
+  const std::map<std::string, std::array<std::string, 2>> feet = {
+      {"mixamo", {"mixamorig:LeftFoot", "mixamorig:RightFoot"}}, {"vrm", {"leftFoot", "rightFoot"}}, {"unreal", {"foot_l", "foot_r"}}};
+  for (const auto& r : rigs(a.skeleton)) {
+    INFO(r.convention);
+    RigBinding b(a.skeleton, r.rig, r.bones);
+    // each event's foot is the rig's foot bone of that side, named as the convention names it
+    for (int side = 0; side < 2; ++side) {
+      REQUIRE(b.foot(side) >= 0);
+      CHECK(r.rig.names[static_cast<std::size_t>(b.foot(side))] == feet.at(r.convention)[static_cast<std::size_t>(side)]);
+      CHECK(b.foot(side) == b.rig_joint(a.skeleton.at(side == 0 ? "lfoot" : "rfoot")));
+    }
+    for (const auto& [k, e] : run.events)
+      if (e.foot >= 0) CHECK(b.foot(e.foot) >= 0);
+    for (int side = 0; side < 2; ++side) CHECK(b.toes(side) == b.rig_joint(a.skeleton.at(side == 0 ? "ltoes" : "rtoes")));
+    RigPose out = b.pose();
+    std::vector<double> contact_lifts;
+    double contact_worst = 0, air_lowest = 1e9, air_peak = 0, free_highest = 0;
+    int contact_frames = 0, air_frames = 0, agree = 0;
+    std::size_t next = 0;
+    for (std::size_t k = 0; k < run.poses.size(); ++k) {
+      b.apply(run.poses[k], out);
+      for (int side = 0; side < 2; ++side) {
+        const double lift = b.foot_lift(side);
+        const bool in_contact = run.contact[k][static_cast<std::size_t>(side)];
+        if (in_contact) {
+          contact_worst = std::max(contact_worst, lift);
+          contact_lifts.push_back(lift);
+          ++contact_frames;
+        } else {
+          free_highest = std::max(free_highest, lift);
+        }
+        agree += (lift < 0.05) == in_contact;  // a rig-side contact test: the foot bone within 5 cm of its standing height
+      }
+      if (run.airborne[k]) {
+        air_lowest = std::min(air_lowest, std::min(b.foot_lift(0), b.foot_lift(1)));
+        air_peak = std::max(air_peak, std::min(b.foot_lift(0), b.foot_lift(1)));
+        ++air_frames;
+      }
+      for (; next < run.events.size() && run.events[next].first == k; ++next) {
+        const CharacterEvent& e = run.events[next].second;
+        // at a landing, a foot is down on the rig
+        if (e.type == CharacterEventType::Landing) CHECK(std::min(b.foot_lift(0), b.foot_lift(1)) < 0.06);  // measured 5.1 cm
+      }
+    }
+    const double agreement = 0.5 * agree / static_cast<double>(run.poses.size());
+    std::sort(contact_lifts.begin(), contact_lifts.end());
+    const double p95 = contact_lifts.empty() ? 0.0 : contact_lifts[contact_lifts.size() * 95 / 100];
+    WARN(r.convention << ": foot bone in contact at most " << contact_worst * 100 << " cm above its standing height over "
+                      << contact_frames << " foot-frames (95 % within " << p95 * 100 << " cm); out of contact up to " << free_highest * 100 << " cm; airborne ("
+                      << air_frames << " frames) both feet at least " << air_lowest * 100 << " cm up, at the top " << air_peak * 100 << " cm; rig-side 5 cm test agrees on "
+                      << agreement * 100 << " % of foot-frames");
+    // floors under what was measured (2026-12-18, all three rigs alike: 2188 contact foot-frames,
+    // 95 % within 1.18 cm, worst 7.7 cm; out of contact up to 39 cm; airborne 15 frames, both
+    // feet >= 1.1 cm up; rig-side 5 cm test agrees on 93.0 %)
+    CHECK(contact_frames > 2000);
+    CHECK(p95 < 0.015);
+    CHECK(contact_worst < 0.09);
+    CHECK(free_highest > 0.30);
+    CHECK(air_frames >= 10);
+    CHECK(air_lowest > 0.005);
+    CHECK(agreement > 0.90);
+  }
 }

@@ -2,10 +2,14 @@
 // written as .glb and .vrma, read back with TinyGLTF's loader (bones, frames, joint positions and
 // root travel against the BVH of the same motion), validated by the Khronos glTF-Validator (npm
 // gltf-validator, installed under the build dir; skipped without node/npm) and, when Blender is
-// installed, imported by Blender's glTF importer (tests/io/blender_import_gltf.py).
+// installed, imported by Blender's glTF importer (tests/io/blender_import_gltf.py). The engine
+// rigs puppetry-author writes (Mixamo, VRM, Unreal conventions) validate and read back as the
+// authored EngineRig; malformed rig files are errors naming the file and the node.
 #include <adapters/asf/asf.hpp>
 #include <adapters/bvh/bvh.hpp>
 #include <adapters/gltf/gltf.hpp>
+#include <adapters/gltf/rig.hpp>
+#include <author/engine_rig_files.hpp>
 
 #include <puppetry/core/humanoid.hpp>
 
@@ -18,6 +22,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -449,4 +454,163 @@ TEST_CASE("Blender's glTF importer reads the .glb with all bones, frames and roo
   WARN(out.substr(std::min(out.size(), out.find("PUPPETRY_BLENDER "))));
   CHECK(rc == 0);
   CHECK(out.find("PUPPETRY_BLENDER_OK") != std::string::npos);
+}
+
+namespace {
+
+/// Rest transforms of two rigs agree (same names and parents).
+void check_same_rig(const EngineRig& back, const EngineRig& want, double tol) {
+  REQUIRE(back.names == want.names);
+  REQUIRE(back.parents == want.parents);
+  for (int j = 0; j < want.size(); ++j) {
+    INFO(want.names[static_cast<std::size_t>(j)]);
+    CHECK((back.rest_translation[static_cast<std::size_t>(j)] - want.rest_translation[static_cast<std::size_t>(j)]).norm() < tol);
+    CHECK(back.rest_rotation[static_cast<std::size_t>(j)].angularDistance(want.rest_rotation[static_cast<std::size_t>(j)]) < tol);
+  }
+}
+
+/// The error message read_rig_glb gives for `m` written to `name` ("" when it reads).
+std::string rig_error(const tinygltf::Model& m, const fs::path& dir, const std::string& name) {
+  const fs::path p = dir / name;
+  gltf::detail::save(m, p.string());
+  try {
+    gltf::read_rig_glb(p.string());
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("engine rigs: puppetry-author's .glb files hold each convention's joints, rest rotations and skin, and read back", "[io][gltf][rig]") {
+  const fs::path dir = out_dir("rigs");
+  const auto files = author::write_engine_rig_files(dir);  // what puppetry-author --rigs DIR writes
+  const auto authored = author::engine_rigs();
+  REQUIRE(files.size() == 3);
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const auto& r = authored[k];
+    INFO(files[k].string());
+    const tinygltf::Model m = load(files[k]);
+    REQUIRE(m.skins.size() == 1);
+    CHECK(m.skins[0].joints.size() == static_cast<std::size_t>(r.rig.size()));
+    REQUIRE(m.nodes.size() == static_cast<std::size_t>(r.rig.size()) + 1);  // the joints and the body
+    CHECK(m.nodes.back().skin == 0);
+    int rotated = 0;
+    for (int j = 0; j < r.rig.size(); ++j) {
+      CHECK(m.nodes[static_cast<std::size_t>(j)].name == r.rig.names[static_cast<std::size_t>(j)]);
+      rotated += m.nodes[static_cast<std::size_t>(j)].rotation.size() == 4;
+    }
+    // VRM 1.0: no rest rotation on any node; Mixamo (+Y along bones) and Unreal (+X rolled): nearly all
+    if (r.convention == "vrm") CHECK(rotated == 0);
+    else CHECK(rotated > r.rig.size() / 2);
+    const EngineRig back = gltf::read_rig_glb(files[k].string());
+    check_same_rig(back, r.rig, 1e-9);
+    CHECK(humanoid_convention_name(detect_humanoid_convention(names_of(back))) == r.convention);
+  }
+  CHECK(load(files[0]).nodes[0].name == "mixamorig:Hips");
+  CHECK(load(files[1]).nodes[2].name == "chest");
+  CHECK(load(files[2]).nodes[2].name == "spine_01");
+  const std::string report = validate({files[0], files[1], files[2]});
+  if (report.empty()) return;
+  for (const auto& f : files) {
+    CHECK(count_of(report, f, "errors") == 0);
+    CHECK(count_of(report, f, "warnings") == 0);
+  }
+}
+
+TEST_CASE("engine rigs: read_rig_glb folds an exporter's scaled armature node and reads a clip's .glb", "[io][gltf][rig]") {
+  const fs::path dir = out_dir("rig_armature");
+  const author::AuthoredRig r = author::engine_rigs()[2];  // unreal: Z-up root, rolled bone axes
+  // An FBX-style export: the joints in centimetres under an `Armature` node scaled by 0.01 and
+  // turned, the skin's root a child of it.
+  tinygltf::Model m = gltf::rig_model(r.rig);
+  for (int j = 0; j < r.rig.size(); ++j)
+    for (double& v : m.nodes[static_cast<std::size_t>(j)].translation) v *= 100.0;
+  tinygltf::Node armature;
+  armature.name = "Armature";
+  armature.scale = {0.01, 0.01, 0.01};
+  armature.children = {0};
+  m.nodes.push_back(armature);
+  m.scenes[0].nodes[0] = static_cast<int>(m.nodes.size()) - 1;
+  gltf::detail::save(m, (dir / "armature.glb").string());
+  check_same_rig(gltf::read_rig_glb((dir / "armature.glb").string()), r.rig, 1e-9);
+  // the clip writer's .glb (CMU names, no rest rotations) is a rig too: its skeleton
+  const Clip clip = test_clip();
+  gltf::write_glb((dir / "clip.glb").string(), clip);
+  const EngineRig skel = gltf::read_rig_glb((dir / "clip.glb").string());
+  REQUIRE(skel.names == clip.skeleton.names);
+  for (int j = 0; j < skel.size(); ++j) {
+    CHECK((skel.rest_translation[static_cast<std::size_t>(j)] - clip.skeleton.offsets[static_cast<std::size_t>(j)]).norm() < 1e-6);
+    CHECK(skel.rest_rotation[static_cast<std::size_t>(j)].angularDistance(Eigen::Quaterniond::Identity()) < 1e-9);
+  }
+}
+
+TEST_CASE("engine rigs: a malformed rig file is an error naming the file and the node", "[io][gltf][rig]") {
+  const fs::path dir = out_dir("rig_bad");
+  const author::AuthoredRig r = author::engine_rigs()[0];  // mixamo
+  const tinygltf::Model good = gltf::rig_model(r.rig);
+  const std::string file = (dir / "x.glb").string();
+  {
+    tinygltf::Model m = good;
+    m.skins.clear();
+    m.nodes.back().skin = -1;
+    const std::string e = rig_error(m, dir, "noskin.glb");
+    CHECK_THAT(e, Catch::Contains("noskin.glb") && Catch::Contains("no skin"));
+  }
+  {
+    // node 0 (the hips) also a child of node 3 (its descendant Spine2): a cycle
+    tinygltf::Model m = good;
+    m.nodes[3].children.push_back(0);
+    m.scenes[0].nodes.erase(m.scenes[0].nodes.begin());
+    const std::string e = rig_error(m, dir, "cycle.glb");
+    CHECK_THAT(e, Catch::Contains("cycle.glb") && Catch::Contains("cycle") && Catch::Contains("(node "));
+    WARN(e);
+  }
+  {
+    tinygltf::Model m = good;
+    m.nodes[0].children.push_back(3);  // Spine2 under Spine1 and the hips
+    CHECK_THAT(rig_error(m, dir, "twoparents.glb"), Catch::Contains("'mixamorig:Spine2' (node 3) is a child of two nodes"));
+  }
+  {
+    tinygltf::Model m = good;
+    m.nodes[9].scale = {1.0, 2.0, 1.0};
+    CHECK_THAT(rig_error(m, dir, "scale.glb"), Catch::Contains("'mixamorig:LeftForeArm'") && Catch::Contains("non-uniform scale"));
+  }
+  {
+    tinygltf::Model m = good;
+    m.nodes[9].rotation = {0.0, 0.0, 0.0, 3.0};
+    CHECK_THAT(rig_error(m, dir, "norm.glb"), Catch::Contains("'mixamorig:LeftForeArm'") && Catch::Contains("not a unit quaternion"));
+  }
+  {
+    tinygltf::Model m = good;
+    m.skins[0].joints.push_back(1000);
+    CHECK_THAT(rig_error(m, dir, "joint.glb"), Catch::Contains("joint 1000, not a node"));
+  }
+  {
+    tinygltf::Model m = good;
+    m.nodes[15].name = m.nodes[14].name;  // LeftToeBase renamed LeftFoot
+    CHECK_THAT(rig_error(m, dir, "names.glb"), Catch::Contains("'mixamorig:LeftFoot' is repeated"));
+  }
+  // non-finite values (JSON cannot hold them: the model as a reader of another format builds it)
+  for (const char* field : {"translation", "rotation", "matrix"}) {
+    tinygltf::Model m = good;
+    tinygltf::Node& n = m.nodes[5];
+    if (std::string(field) == "translation") n.translation = {0.0, std::nan(""), 0.0};
+    if (std::string(field) == "rotation") n.rotation = {0.0, std::numeric_limits<double>::infinity(), 0.0, 1.0};
+    if (std::string(field) == "matrix") {
+      n.translation.clear();
+      n.rotation.clear();
+      n.matrix.assign(16, 0.0);
+      n.matrix[0] = n.matrix[5] = n.matrix[10] = n.matrix[15] = 1.0;
+      n.matrix[13] = std::nan("");
+    }
+    INFO(field);
+    CHECK_THROWS_WITH(gltf::rig_from_model(m, "model.glb"), Catch::Contains("model.glb: node 'mixamorig:Head' (node 5): non-finite " + std::string(field)));
+  }
+  std::ofstream((dir / "text.glb").string()) << "not a glb\n";
+  CHECK_THROWS_WITH(gltf::read_rig_glb((dir / "text.glb").string()), Catch::Contains("text.glb: not a readable glTF binary"));
+  CHECK_THROWS_WITH(gltf::read_rig_glb((dir / "missing.glb").string()), Catch::Contains("missing.glb"));
+  gltf::detail::save(good, file);
+  CHECK_NOTHROW(gltf::read_rig_glb(file));
 }

@@ -206,16 +206,29 @@ inline EngineRig rig_from_model(const tinygltf::Model& m, const std::string& sou
       done[static_cast<std::size_t>(a)] = 1;
     }
   }
-  // Joints in hierarchy order (depth first from the roots, children in file order): parents first.
-  std::vector<int> order, stack;
-  for (int r = nn - 1; r >= 0; --r)
-    if (parent[static_cast<std::size_t>(r)] < 0) stack.push_back(r);
-  while (!stack.empty()) {
-    const int i = stack.back();
-    stack.pop_back();
-    if (is_joint[static_cast<std::size_t>(i)]) order.push_back(i);
-    const auto& ch = m.nodes[static_cast<std::size_t>(i)].children;
-    for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.push_back(*it);
+  // Joint order: node order when every joint's joint ancestors come before it (what this writer
+  // and most exporters do: rig joint j = node j); else depth first from the roots, children in
+  // file order. Either way parents first.
+  std::vector<int> order;
+  bool node_order = true;
+  for (int i = 0; i < nn; ++i) {
+    if (!is_joint[static_cast<std::size_t>(i)]) continue;
+    order.push_back(i);
+    for (int a = parent[static_cast<std::size_t>(i)]; a >= 0; a = parent[static_cast<std::size_t>(a)])
+      if (is_joint[static_cast<std::size_t>(a)] && a > i) node_order = false;
+  }
+  if (!node_order) {
+    order.clear();
+    std::vector<int> stack;
+    for (int r = nn - 1; r >= 0; --r)
+      if (parent[static_cast<std::size_t>(r)] < 0) stack.push_back(r);
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      if (is_joint[static_cast<std::size_t>(i)]) order.push_back(i);
+      const auto& ch = m.nodes[static_cast<std::size_t>(i)].children;
+      for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.push_back(*it);
+    }
   }
   std::vector<int> index(static_cast<std::size_t>(nn), -1);
   std::vector<Eigen::Vector3d> wp;

@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <string>
 #include <utility>
 #include <vector>
@@ -198,15 +199,19 @@ class RigBinding {
     }
     // The rig's feet (the joints bound to the character's humanoid leftFoot / rightFoot, the
     // controller's foot 0 / 1) and their rest heights (a rig's rest pose stands on its floor).
-    feet_[0] = feet_[1] = -1;
+    feet_[0] = feet_[1] = toes_[0] = toes_[1] = -1;
     HumanoidMap character_bones{};
     character_bones.fill(-1);
     if (detect_humanoid_convention_or_none(skel_, character_bones))
       for (int side = 0; side < 2; ++side) {
         const int cf = character_bones[static_cast<std::size_t>(side == 0 ? HumanoidBone::leftFoot : HumanoidBone::rightFoot)];
-        for (int r = 0; r < nr && cf >= 0; ++r)
-          if (bound_[static_cast<std::size_t>(r)] == cf) feet_[side] = r;
+        const int ct = character_bones[static_cast<std::size_t>(side == 0 ? HumanoidBone::leftToes : HumanoidBone::rightToes)];
+        for (int r = 0; r < nr; ++r) {
+          if (cf >= 0 && bound_[static_cast<std::size_t>(r)] == cf) feet_[side] = r;
+          if (ct >= 0 && bound_[static_cast<std::size_t>(r)] == ct) toes_[side] = r;
+        }
         foot_rest_height_[side] = feet_[side] >= 0 ? pr[static_cast<std::size_t>(feet_[side])].y() : 0.0;
+        toes_rest_height_[side] = toes_[side] >= 0 ? pr[static_cast<std::size_t>(toes_[side])].y() : 0.0;
       }
     const double hc = pc[0].y(), hr = pr[static_cast<std::size_t>(hips_)].y();
     scale_ = hc > 1e-6 && hr > 1e-6 ? hr / hc : 1.0;
@@ -235,11 +240,17 @@ class RigBinding {
   /// The rig's foot bone for foot `side` (0 left, 1 right: CharacterEvent::foot): the rig joint
   /// bound to the character's humanoid leftFoot / rightFoot, -1 when unbound.
   int foot(int side) const { return side == 0 || side == 1 ? feet_[side] : -1; }
-  /// Rig-space contact query after apply(): how far the rig's foot bone is above its rest height
-  /// (metres, the rig's world +Y; 0 = where it stands at rest on the floor). 0 when unbound.
+  /// The rig's toes bone for foot `side` (bound to the character's leftToes / rightToes), or -1.
+  int toes(int side) const { return side == 0 || side == 1 ? toes_[side] : -1; }
+  /// Rig-space contact query after apply(): how far the rig's foot is above where it stands at
+  /// rest on the floor (metres, the rig's world +Y): the lower of its foot bone's two ends, the
+  /// ankle (foot joint) and the ball (toes joint, when bound), each against its rest height — a
+  /// foot on its heel or on its ball is down. 0 when the foot is unbound.
   double foot_lift(int side) const {
-    const int f = foot(side);
-    return f < 0 ? 0.0 : rp_[static_cast<std::size_t>(f)].y() - foot_rest_height_[side];
+    const int f = foot(side), t = toes(side);
+    if (f < 0) return 0.0;
+    const double ankle = rp_[static_cast<std::size_t>(f)].y() - foot_rest_height_[side];
+    return t < 0 ? ankle : std::min(ankle, rp_[static_cast<std::size_t>(t)].y() - toes_rest_height_[side]);
   }
 
   /// A RigPose sized for the rig (offline: allocates), holding the rest pose.
@@ -349,8 +360,8 @@ class RigBinding {
   std::vector<int> bound_, aim_;
   std::vector<Eigen::Quaterniond> delta_inv_, rest_world_rot_;
   int hips_ = -1;
-  int feet_[2] = {-1, -1};
-  double foot_rest_height_[2] = {0.0, 0.0};
+  int feet_[2] = {-1, -1}, toes_[2] = {-1, -1};
+  double foot_rest_height_[2] = {0.0, 0.0}, toes_rest_height_[2] = {0.0, 0.0};
   double scale_ = 1.0;
   std::vector<Eigen::Vector3d> cp_, rp_;
   std::vector<Eigen::Quaterniond> cq_, rq_;
