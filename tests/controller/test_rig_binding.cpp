@@ -409,13 +409,14 @@ TEST_CASE("rig binding: the character's foot contacts, take-offs and landings la
                       << agreement * 100 << " % of foot-frames");
     // floors under what was measured (2026-12-18, all three rigs alike: 2188 contact foot-frames,
     // 95 % within 1.18 cm, worst 7.7 cm; out of contact up to 39 cm; airborne 15 frames, both
-    // feet >= 1.1 cm up; rig-side 5 cm test agrees on 93.0 %)
+    // feet >= 1.1 cm up, 26.4 cm at the top; rig-side 5 cm test agrees on 93.0 %)
     CHECK(contact_frames > 2000);
     CHECK(p95 < 0.015);
     CHECK(contact_worst < 0.09);
     CHECK(free_highest > 0.30);
     CHECK(air_frames >= 10);
     CHECK(air_lowest > 0.005);
+    CHECK(air_peak > 0.20);  // measured 26.4 cm at the top of the jump
     CHECK(agreement > 0.90);
   }
 }
