@@ -420,3 +420,18 @@ TEST_CASE("rig binding: the character's foot contacts, take-offs and landings la
     CHECK(agreement > 0.90);
   }
 }
+
+TEST_CASE("rig binding: a rig of another body size scales the root (hip heights above each one's lowest joint)", "[rig]") {
+  const asf::Asf a = asf::read_asf((kDemo / "demo.asf").string());
+  for (const auto& r : rigs(a.skeleton)) {
+    INFO(r.convention);
+    const RigBinding same(a.skeleton, r.rig);
+    // the authored rigs are the demo character's size (the demo ASF's root is at the origin,
+    // its feet below: the scale must not fall back to 1 because the root height is 0)
+    CHECK(std::abs(same.scale() - 1.0) < 0.02);
+    EngineRig big = r.rig;
+    for (auto& t : big.rest_translation) t *= 1.25;
+    const RigBinding scaled(a.skeleton, big);
+    CHECK(std::abs(scaled.scale() / same.scale() - 1.25) < 1e-9);
+  }
+}

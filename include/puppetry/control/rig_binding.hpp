@@ -213,7 +213,12 @@ class RigBinding {
         foot_rest_height_[side] = feet_[side] >= 0 ? pr[static_cast<std::size_t>(feet_[side])].y() : 0.0;
         toes_rest_height_[side] = toes_[side] >= 0 ? pr[static_cast<std::size_t>(toes_[side])].y() : 0.0;
       }
-    const double hc = pc[0].y(), hr = pr[static_cast<std::size_t>(hips_)].y();
+    // Hip height above the lowest rest joint, on each (a rest root at the origin, as an ASF
+    // character's, must not make the scale 1 by default).
+    double lc = pc[0].y(), lr = pr[static_cast<std::size_t>(hips_)].y();
+    for (const auto& p : pc) lc = std::min(lc, p.y());
+    for (const auto& p : pr) lr = std::min(lr, p.y());
+    const double hc = pc[0].y() - lc, hr = pr[static_cast<std::size_t>(hips_)].y() - lr;
     scale_ = hc > 1e-6 && hr > 1e-6 ? hr / hc : 1.0;
     cp_.resize(static_cast<std::size_t>(nc));
     cq_.resize(static_cast<std::size_t>(nc));
@@ -228,7 +233,7 @@ class RigBinding {
   int hips() const { return hips_; }
   /// Character joint bound to rig joint r, or -1.
   int bound(int r) const { return bound_[static_cast<std::size_t>(r)]; }
-  /// Root translation scale: rig hip height / character hip height at rest.
+  /// Root translation scale: rig hip height / character hip height at rest (each above its lowest rest joint).
   double scale() const { return scale_; }
 
   /// Rig joint bound to character joint c, or -1.
