@@ -22,7 +22,7 @@ Intention wave() { return ScriptedRecogniser::hc(1, BodyPartMask(1u << kBodyRigh
 }  // namespace
 
 TEST_CASE("intention filter: flicker is held, a lasting change is taken after confirm", "[controller][filter]") {
-  IntentionFilter f;  // confirm 0.2 s, dwell 0.4 s
+  IntentionFilter f;  // confirm 0.1 s, dwell 0.2 s, HC from DM 0.4 s
   const double dt = 1.0 / 30;
   f.update(walk(), dt);
   // 1 s of 70 % walk with random single-frame flickers to DM / HC: stays walk.
@@ -36,14 +36,14 @@ TEST_CASE("intention filter: flicker is held, a lasting change is taken after co
     last = out.mode;
   }
   CHECK(changes == 0);
-  // A lasting DM is taken after 0.2 s.
+  // A lasting DM is taken after confirm.
   int frames = 0;
   while (f.update(Intention{}, dt).mode != Mode::DM) ++frames;
-  CHECK(frames * dt == Approx(0.2).margin(dt + 1e-9));
-  // Right after the switch, a lasting change waits for the 0.4 s dwell.
+  CHECK(frames * dt == Approx(f.options().confirm).margin(dt + 1e-9));
+  // Right after the switch, a lasting HC waits for the dwell and for hc_from_dm.
   frames = 0;
   while (f.update(wave(), dt).mode != Mode::HC) ++frames;
-  CHECK(frames * dt == Approx(0.4).margin(dt + 1e-9));
+  CHECK(frames * dt == Approx(std::max(f.options().min_dwell, f.options().hc_from_dm)).margin(dt + 1e-9));
   CHECK(f.current().user_parts == BodyPartMask(1u << kBodyRightArm));
 }
 

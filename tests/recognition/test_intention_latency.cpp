@@ -73,8 +73,10 @@ int steady_changes(const IntentionFilterOptions& o, const Intention& base, doubl
 TEST_CASE("intention filter latency: the new motion's HC frames count toward its confirmation", "[filter][latency]") {
   IntentionFilterOptions on, off;
   off.motion_evidence = false;
-  // 6 frames (0.2 s) of HC of the new motion, then MC of it: with motion evidence MC is decided
-  // confirm_fast after its first frame; without, MC needs its own full confirm.
+  off.motion_first = false;
+  // 6 frames (0.2 s) of HC of the new motion, then MC of it: with motion evidence / motion first
+  // MC is decided `confirm` after the first HC frame; without, the HC is taken first and the MC
+  // waits for the refinement dwell.
   const double with = transition_lag(on, 6), without = transition_lag(off, 6);
   INFO("lag with motion evidence " << with << " s, without " << without << " s");
   CHECK(with <= 6 * kDt + on.confirm_fast + kDt);

@@ -106,7 +106,7 @@ struct ControllerOptions {
   RetargetOptions retarget;
   ClipPlayerOptions player;        ///< crossfade 0.2 s, loop seams, contacts
   ComposerOptions composer;        ///< ramp 0.25 s, DM feet on the floor
-  IntentionFilterOptions filter;   ///< hysteresis: confirm 0.2 s, dwell 0.4 s (enabled)
+  IntentionFilterOptions filter;   ///< hysteresis: confirm 0.1 s, dwell 0.2 s, HC from DM 0.4 s (enabled; docs/latency.md)
   bool recognise_calibrated = true;///< push the performer in calibrated character space
   int auto_calibrate_frames = 15;  ///< without calibrate(), the first frames (neutral stance) calibrate
   /// Follow one body (on by default): a frame whose tracked centroid is not the followed body's
