@@ -504,7 +504,7 @@ TEST_CASE("lag of the decided changes on the demo, and at most one change per 3 
   // the raw recogniser alone 0.50 s): docs/latency.md
   CHECK(d.median <= 0.5);
   CHECK(d.steady_changes <= d.steady_seconds / 3.0);  // measured 2 in 32.5 s
-  CHECK(d.agreement >= 0.85);                         // measured 87.3 %
+  CHECK(d.agreement >= 0.85);                         // measured 86.5 %
   CHECK(d.walk_wave >= 0.8);                          // measured 95.7 %
   // measured 48.9 %: the issue's 75 % is not reached (the performer stands for 0.9 s of the
   // 3 s row, docs/latency.md "The jump segment"); this floor is under that target
@@ -518,7 +518,7 @@ TEST_CASE("lag of the decided changes on the demo with the CMU database", "[pupp
   REQUIRE(d.reached >= d.changes - 1);  // the jump row is called jump_high (docs/latency.md)
   CHECK(d.median <= 0.5);                              // measured 0.43 s (0.58 s before)
   CHECK(d.steady_changes <= d.steady_seconds / 3.0);  // measured 3 in 32.5 s
-  // measured 84.4 %: under the issue's 85 % (the jump row is jump_high in the raw output)
+  // measured 83.9 %: under the issue's 85 % (the jump row is jump_high in the raw output)
   CHECK(d.agreement >= 0.83);
   CHECK(d.walk_wave >= 0.8);  // measured 99.5 %
 }

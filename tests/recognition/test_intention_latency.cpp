@@ -121,3 +121,48 @@ TEST_CASE("intention filter latency: no allocation per frame", "[filter][latency
   }, 300);
   CHECK(per_call == 0.0);
 }
+
+TEST_CASE("intention filter latency: a change of motion keeps the held performer parts, new parts wait", "[filter][latency]") {
+  IntentionFilter f;
+  for (int k = 0; k < 60; ++k) f.update(hc(0, kArm), kDt);
+  REQUIRE(f.current().mode == Mode::HC);
+  // the raw output reads HC of motion 1 with both arms out: the held right arm stays the
+  // performer's through the change, the left arm (newly out) is not taken with it
+  int k = 0;
+  while (f.update(hc(1, kArms), kDt).motion != 1 && k < 60) ++k;
+  CHECK(k * kDt <= f.options().confirm + kDt);
+  CHECK(f.current().mode == Mode::HC);
+  CHECK(f.current().user_parts == kArm);
+  // from MC, the same raw output is taken as MC of the new motion
+  IntentionFilter g;
+  for (k = 0; k < 60; ++k) g.update(mc(0), kDt);
+  for (k = 0; k < 6; ++k) g.update(hc(1, kArms), kDt);
+  CHECK(g.current().mode == Mode::MC);
+  CHECK(g.current().motion == 1);
+}
+
+TEST_CASE("intention filter latency: a jump flickering between two one-shot motions is taken, as the one shown most", "[filter][latency]") {
+  IntentionFilter f(IntentionFilterOptions{}, (std::uint64_t(1) << 4) | (std::uint64_t(1) << 5));
+  for (int k = 0; k < 60; ++k) f.update(mc(0), kDt);
+  // 4 (jump_low) and 5 (jump_high) alternate 2:1: neither holds confirm_one_shot on its own
+  const int seq[] = {4, 5, 4, 4, 5, 4, 4, 5, 4};
+  int taken = -1;
+  for (int k = 0; k < 9; ++k)
+    if (f.update(mc(seq[k]), kDt).motion != 0 && taken < 0) taken = k;
+  REQUIRE(taken >= 0);
+  CHECK(taken * kDt <= f.options().confirm_one_shot + 2 * kDt);
+  CHECK(f.current().motion == 4);
+  // once held, the other jump's frames do not flip it
+  for (int k = 0; k < 9; ++k) CHECK(f.update(mc(seq[k]), kDt).motion == 4);
+}
+
+TEST_CASE("intention filter latency: from DM a hybrid needs hc_from_dm of itself", "[filter][latency]") {
+  IntentionFilter f;
+  for (int k = 0; k < 60; ++k) f.update(Intention{}, kDt);
+  REQUIRE(f.current().mode == Mode::DM);
+  // brief HC of changing motions (free movement) stays DM
+  for (int k = 0; k < 30; ++k) CHECK(f.update(hc(k / 5, kArms), kDt).mode == Mode::DM);
+  int frames = 0;
+  while (f.update(hc(7, kArms), kDt).mode != Mode::HC && frames < 60) ++frames;
+  CHECK(frames * kDt == Approx(f.options().hc_from_dm).margin(kDt + 1e-9));
+}

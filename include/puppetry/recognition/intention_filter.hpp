@@ -6,9 +6,10 @@
 //   motion evidence  a change of motion counts the time the raw output has shown the new motion
 //                    in any mode (a window straddling two motions reads "HC of the new motion"
 //                    before "MC of it"), once the candidate itself has held `confirm_fast`;
-//   motion first     such a change is taken as MC of the new motion (`motion_first`); the
-//                    performer parts follow as a refinement, so the transitional HC states do
-//                    not block the MC for a dwell;
+//   motion first     such a change is taken as the new motion with only the performer parts
+//                    the held state already has (MC from MC; `motion_first`); parts newly out
+//                    follow as a refinement, so the transitional HC states (parts out because
+//                    the window is half old) do not block the MC for a dwell;
 //   refinement       a change that keeps the motion (MC <-> HC, other performer parts) needs
 //                    `refine_confirm` and `refine_dwell` instead of confirm / min_dwell;
 //   HC from DM       leaving DM for a hybrid needs that exact hybrid for `hc_from_dm` (free
@@ -39,7 +40,7 @@ struct IntentionFilterOptions {
   double min_dwell = 0.2;         ///< s the current decision is kept at least
   bool motion_evidence = true;    ///< the new motion's time in any mode counts toward `confirm`
   double confirm_fast = 0.067;    ///< s the candidate itself must hold when motion evidence confirms it
-  bool motion_first = true;       ///< a change of motion read as HC is taken as MC of the new motion
+  bool motion_first = true;       ///< a change of motion read as HC keeps only the held performer parts
   double refine_confirm = 0.1;    ///< s, confirm of a change that keeps the motion (mode / parts only)
   double refine_dwell = 0.2;      ///< s, min_dwell before such a change
   double hc_from_dm = 0.4;        ///< s an exact HC must persist to be taken from DM
@@ -91,10 +92,10 @@ class IntentionFilter {
         r.clip = -1;
         r.db_clip = -1;
       }
-      as_mc(r);
+      as_new_motion(r);
       if (total - dt + 1e-9 >= opt_.confirm_one_shot) return take(r);
     } else if (opt_.motion_first && raw.mode == Mode::HC && m != cur_m && current_.mode != Mode::DM) {
-      as_mc(r);
+      as_new_motion(r);
     }
     if (same(r, current_)) {
       pass_through(raw);
@@ -134,11 +135,17 @@ class IntentionFilter {
   static bool same(const Intention& a, const Intention& b) {
     return a.mode == b.mode && (a.mode == Mode::DM || a.motion == b.motion) && parts(a) == parts(b);
   }
-  static void as_mc(Intention& r) {
-    r.mode = Mode::MC;
-    r.user_parts = 0;
-    r.g_mc = static_cast<JointMask>(r.g_mc | r.g_u);
-    r.g_u = 0;
+  /// The new motion with only the performer parts the held state already has (and the raw
+  /// output still shows): MC when none.
+  void as_new_motion(Intention& r) const {
+    const BodyPartMask keep = static_cast<BodyPartMask>(parts(r) & parts(current_));
+    JointMask joints = 0;
+    for (int p = 0; p < kBodyPartCount; ++p)
+      if (keep & (1u << p)) joints |= body_part_joints(p);
+    r.mode = keep ? Mode::HC : Mode::MC;
+    r.user_parts = keep;
+    r.g_mc = static_cast<JointMask>(r.g_mc | (r.g_u & ~joints));
+    r.g_u = static_cast<JointMask>(r.g_u & joints);
   }
   bool is_shot(int m) const { return m >= 0 && m < 64 && ((one_shot_ >> m) & 1u); }
   void remember(int m, double dt) {
