@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   ScriptedRecogniser recogniser({{2.0, ScriptedRecogniser::dm()},
                                  {6.0, ScriptedRecogniser::mc(walk)},
                                  {1e300, ScriptedRecogniser::hc(walk, BodyPartMask(1u << kBodyRightArm))}});
-  IntentionFilter filter;                  // hysteresis: 0.2 s confirm, 0.4 s dwell
+  IntentionFilter filter;                  // hysteresis: 0.1 s confirm, 0.2 s dwell (intention_filter.hpp)
   ClipPlayer player(character, lib);       // crossfade 0.2 s
   Composer composer(character, cmu_character_rig(character));  // ramp 0.25 s
   Environment env;
