@@ -18,8 +18,11 @@ const char* kUsage =
     "  --proportions          map each subject's standing pose onto the CMU idle pose (off by default)\n"
     "  ablation: --no-tilt --no-heading-filter --no-height-filter --no-examples\n"
     "            --no-standing-examples --no-performer-thresholds --no-hysteresis\n"
+    "  --tracker-space        a clip database and a tracker, no examples, as build_puppet trains by default:\n"
+    "                         --no-examples --tracker-model with TrackerSpaceOptions' percentile and slack [0.99, 2]\n"
     "  --tracker-model        simulated tracker copies of the CMU clips in training, thresholds calibrated on them\n"
     "  --tracker-copies N     copies per clip [1]; --tracker-noise F noise x F [1]; --tracker-tilt DEG [2]\n"
+    "  --tracker-tempi T,T,.. a copy per playback tempo (< 1 slower) [1]\n"
     "  --no-tracker-joints    tracker model without the joint definitions (persons' mean standing pose)\n"
     "  --percentile Q         per-part threshold quantile on the tracker windows [0.99]\n"
     "  --slack S              per-part threshold factor [1]\n"
@@ -112,8 +115,26 @@ int main(int argc, char** argv) {
       else if (o == "--no-performer-thresholds") opt.performer_thresholds = false;
       else if (o == "--no-hysteresis") opt.hysteresis.enabled = false;
       else if (o == "--tracker-model") opt.tracker_model = true;
+      else if (o == "--tracker-space") {
+        const TrackerSpaceOptions ts;
+        opt.examples = false;
+        opt.tracker_model = true;
+        opt.tracker = ts.model;
+        opt.tracker_copies = ts.copies;
+        opt.threshold_percentile = ts.percentile;
+        opt.threshold_slack = ts.slack;
+      }
       else if (o == "--no-tracker-joints") opt.tracker_joints = false;
       else if (o == "--tracker-copies") opt.tracker_copies.copies = static_cast<int>(num(o, val()));
+      else if (o == "--tracker-tempi") {
+        opt.tracker_copies.tempi.clear();
+        std::string v = val();
+        for (std::size_t p = 0; p <= v.size();) {
+          const std::size_t q = std::min(v.find(',', p), v.size());
+          opt.tracker_copies.tempi.push_back(num(o, v.substr(p, q - p)));
+          p = q + 1;
+        }
+      }
       else if (o == "--tracker-noise") opt.tracker.noise_scale = num(o, val());
       else if (o == "--tracker-tilt") opt.tracker.tilt_sd_deg = num(o, val());
       else if (o == "--percentile") opt.threshold_percentile = num(o, val());

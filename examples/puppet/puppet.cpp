@@ -350,6 +350,7 @@ int main(int argc, char** argv) {
       mimicry.push_back((fs::path(a.database).parent_path() / "mimicry.jsonl").string());
     if (a.no_mimicry) mimicry.clear();
     puppet::ModelFiles files{a.database, mimicry, a.examples, a.mode == "paper" ? PuppetMethod::Paper : PuppetMethod::Default, a.labels};
+    files.tracker_input = a.source != "performer";  // --performer-asf: mocap, no tracker-space training
     const puppet::Database built = puppet::load_model(files, a.quiet);
     const puppet::Database* db = &built;
     if (!a.quiet)

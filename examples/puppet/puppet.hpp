@@ -80,6 +80,7 @@ struct ModelFiles {
   std::vector<std::string> examples;   ///< teach recordings
   PuppetMethod method = PuppetMethod::Default;
   std::string labels;                  ///< paper labels JSON ("" = MotionLabels::paper())
+  bool tracker_input = true;           ///< a tracker drives the character (false: a mocap performer): PuppetConfig::tracker_space
 };
 
 /// A built model and where it came from.
@@ -117,6 +118,7 @@ inline Database load_model(const ModelFiles& files, bool quiet) {
   src.clips = asf::read_labelled_clips(files.index_path, !quiet);
   PuppetConfig config;
   config.method = files.method;
+  config.tracker_space.tracker_input = files.tracker_input;
   if (files.method == PuppetMethod::Paper && !files.labels.empty()) config.labels = read_labels_json(files.labels);
   struct Group {
     std::string what;

@@ -9,6 +9,7 @@
 #include <puppetry/build/puppet_model.hpp>
 #include <puppetry/build/puppet_sources.hpp>
 #include <puppetry/control/retarget.hpp>
+#include <puppetry/input/tracker_model.hpp>
 #include <puppetry/recognition/feature_window.hpp>
 #include <puppetry/recognition/heading_features.hpp>
 #include <puppetry/recognition/motion_database.hpp>
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -100,7 +102,11 @@ inline std::shared_ptr<const PuppetModel> build_puppet(const PuppetSources& src,
       if (config.motions[i] == config.motions[j]) throw Error(what + ": motion '" + config.motions[i] + "' is listed twice");
   if (src.clips.empty()) throw Error(what + ": no clips");
   const std::vector<std::string>& motions = config.motions;
-  const RecogniserConfig cfg = config.recogniser_for(!src.takes.empty());
+  // training in tracker space (PuppetConfig::tracker_space): a clip database and a tracker, no examples
+  const bool tracker_space = config.method == PuppetMethod::Default && config.tracker_space.enabled(!src.takes.empty());
+  const RecogniserConfig cfg = config.recogniser                       ? *config.recogniser
+                               : tracker_space && src.takes.empty() ? performer_recogniser_config()
+                                                                    : config.recogniser_for(!src.takes.empty());
   cfg.validate();
 
   auto model = std::make_shared<PuppetModel>();
@@ -202,6 +208,24 @@ inline std::shared_ptr<const PuppetModel> build_puppet(const PuppetSources& src,
       M.idle_proportions = BodyProportions();  // no idle frame: standing calibration unavailable
     }
   }
+  std::vector<int> clip_group;  // tracker copies: the clip copied (threshold calibration of a one-actor database)
+  if (tracker_space) {
+    // simulated tracker copies of every database clip, as performer clips: the thresholds below
+    // are recalibrated on them (docs/tracker-model.md)
+    const TrackerSpaceOptions& ts = config.tracker_space;
+    TrackerModel tm = ts.model;
+    if (ts.tracker_standing.valid() && M.idle_proportions.valid())
+      tm.joint_definitions = tracker_joint_definitions(M.idle_proportions, ts.tracker_standing);
+    std::vector<int> source;
+    const std::vector<int> copies = add_tracker_copies(db, tm, ts.copies, {}, &source);
+    performer_clip.resize(db.clips.size(), 0);
+    clip_group.resize(db.clips.size());
+    std::iota(clip_group.begin(), clip_group.end(), 0);
+    for (std::size_t k = 0; k < copies.size(); ++k) {
+      performer_clip[static_cast<std::size_t>(copies[k])] = 1;
+      clip_group[static_cast<std::size_t>(copies[k])] = source[k];  // a one-actor database: calibrated across the clips copied
+    }
+  }
 
   // The recogniser, its window from the config.
   if (config.method == PuppetMethod::Default) {
@@ -210,8 +234,12 @@ inline std::shared_ptr<const PuppetModel> build_puppet(const PuppetSources& src,
     for (int w = 0; w < static_cast<int>(db.windows.size()); ++w)
       if (db.windows[static_cast<std::size_t>(w)].label >= 0) train.push_back(w);
     auto rm = std::make_shared<RecogniserModel>(train_recogniser(db, train, cfg));
-    if (std::find(performer_clip.begin(), performer_clip.end(), 1) != performer_clip.end())
-      calibrate_performer_thresholds(*rm, db, performer_clip);
+    if (std::find(performer_clip.begin(), performer_clip.end(), 1) != performer_clip.end()) {
+      if (tracker_space)
+        calibrate_performer_thresholds(*rm, db, performer_clip, config.tracker_space.percentile, config.tracker_space.slack, 2000, -1.0,
+                                       &clip_group);
+      else calibrate_performer_thresholds(*rm, db, performer_clip);
+    }
     M.recogniser_model = rm;
   } else {
     const MotionLabels& labels = config.labels;

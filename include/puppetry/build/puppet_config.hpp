@@ -6,6 +6,7 @@
 
 #include <puppetry/build/puppet_motions.hpp>
 #include <puppetry/control/retarget.hpp>
+#include <puppetry/input/tracker_model.hpp>
 #include <puppetry/recognition/paper/joint_labels.hpp>
 #include <puppetry/recognition/performer_examples.hpp>
 #include <puppetry/recognition/recogniser.hpp>
@@ -51,6 +52,10 @@ struct PuppetConfig {
   }();
   double rate = 30.0;                ///< tracker rate (Hz) of the database and the runtime
   double min_piece_seconds = 0.25;   ///< labelled segments shorter than this are not played
+  /// Training in tracker space (default method): by default on for tracker input when the
+  /// sources hold no performer take (the recogniser is then performer_recogniser_config() unless
+  /// `recogniser` is set); set tracker_space.tracker_input = false for a mocap performer.
+  TrackerSpaceOptions tracker_space;
   // The paper's method (method == Paper).
   MotionLabels labels = MotionLabels::paper();  ///< active / constrained joints per motion
   double paper_window_ms = 256.0;    ///< the paper's window (Sect. 6.1)

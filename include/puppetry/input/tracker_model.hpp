@@ -44,6 +44,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -212,43 +213,122 @@ struct TrackerCopyOptions {
   bool stabilise = true;          ///< run each copy through a PerformerStabiliser, as real input is
   StabiliserOptions stabiliser;
   std::string subject_suffix;     ///< appended to the copied clip's subject ("" = the same subject)
+  /// Playback tempi of the copies: each copy of each clip is made once per tempo, the whole clip
+  /// resampled (linear interpolation; labels follow the source frames), tempo < 1 slower. {1} = as recorded.
+  std::vector<double> tempi = {1.0};
 };
+
+/// `frames` (one stretch at `rate`) played at `tempo` (frame k = source time k * tempo, linear
+/// interpolation between frames); `source_index` receives the nearest source frame of each. Offline.
+inline std::vector<TrackerFrame> resample_tempo(const std::vector<TrackerFrame>& frames, double tempo, double rate,
+                                                std::vector<int>& source_index) {
+  source_index.clear();
+  if (!(tempo > 0) || !std::isfinite(tempo)) throw Error("resample_tempo: tempo " + std::to_string(tempo) + " must be > 0");
+  std::vector<TrackerFrame> out;
+  if (frames.empty()) return out;
+  const int n = static_cast<int>(frames.size());
+  const int m = static_cast<int>(std::floor((n - 1) / tempo + 1e-9)) + 1;
+  out.resize(static_cast<std::size_t>(m));
+  source_index.resize(static_cast<std::size_t>(m));
+  for (int k = 0; k < m; ++k) {
+    const double u = std::min<double>(n - 1, k * tempo);
+    const int a = static_cast<int>(std::floor(u));
+    const int b = std::min(n - 1, a + 1);
+    const double f = u - a;
+    TrackerFrame& o = out[static_cast<std::size_t>(k)];
+    o = frames[static_cast<std::size_t>(a)];
+    for (int j = 0; j < kTrackerJointCount; ++j)
+      o.position[j] = (1 - f) * frames[static_cast<std::size_t>(a)].position[j] + f * frames[static_cast<std::size_t>(b)].position[j];
+    o.time = frames.front().time + k / rate;
+    source_index[static_cast<std::size_t>(k)] = f < 0.5 ? a : b;
+  }
+  return out;
+}
 
 /// Adds simulated tracker copies of the database clips `clips` (every clip of a database motion
 /// that is not itself a tracker example when empty) as performer clips; mark the returned clips
-/// in the performer_clip vector of calibrate_performer_thresholds(). Offline.
+/// in the performer_clip vector of calibrate_performer_thresholds(). `source_clip` (optional)
+/// receives, per clip added, the clip it copies. Offline.
 template <class Features>
 std::vector<int> add_tracker_copies(MotionDatabase<Features>& db, const TrackerModel& model, const TrackerCopyOptions& opt = {},
-                                    std::vector<int> clips = {}) {
+                                    std::vector<int> clips = {}, std::vector<int>* source_clip = nullptr) {
+  if (source_clip) source_clip->clear();
   if (clips.empty())
     for (int c = 0; c < static_cast<int>(db.clips.size()); ++c)
       if (db.clips[static_cast<std::size_t>(c)].in_place) clips.push_back(c);
   std::vector<int> added;
+  std::vector<int> src_index;
   for (int copy = 0; copy < opt.copies; ++copy)
-    for (int c : clips) {
-      const DatabaseClip src = db.clips[static_cast<std::size_t>(c)];  // copy: add_frames may reallocate
-      std::vector<TrackerFrame> f = simulate_tracker(src.frames, model, opt.seed * 1000003ull + static_cast<std::uint64_t>(copy) * 7919ull + static_cast<std::uint64_t>(c));
-      if (opt.stabilise) {
-        PerformerStabiliser st(opt.stabiliser);
-        for (auto& x : f) st.apply(x);
-      }
-      // per source label run, so segments of other motions keep their labels
-      std::size_t a = 0;
-      int part = 0;
-      while (a < f.size()) {
-        const int la = src.source_label[static_cast<std::size_t>(db.source_frame(src, static_cast<int>(a)))];
-        const bool oa = src.source_outside[static_cast<std::size_t>(db.source_frame(src, static_cast<int>(a)))] != 0;
-        std::size_t b = a + 1;
-        while (b < f.size() && src.source_label[static_cast<std::size_t>(db.source_frame(src, static_cast<int>(b)))] == la) ++b;
-        if (b - a >= 2 && (la >= 0 || oa)) {
-          db.add_frames(src.name + "~tracker" + std::to_string(copy) + "#" + std::to_string(part++), src.subject + opt.subject_suffix,
-                        la >= 0 ? la : kLabelNone, std::vector<TrackerFrame>(f.begin() + static_cast<long>(a), f.begin() + static_cast<long>(b)), la < 0);
-          added.push_back(static_cast<int>(db.clips.size()) - 1);
+    for (std::size_t ti = 0; ti < opt.tempi.size(); ++ti)
+      for (int c : clips) {
+        const DatabaseClip src = db.clips[static_cast<std::size_t>(c)];  // copy: add_frames may reallocate
+        const double tempo = opt.tempi[ti];
+        const std::vector<TrackerFrame> clean = tempo == 1.0 ? src.frames : resample_tempo(src.frames, tempo, db.rate, src_index);
+        if (tempo == 1.0) {
+          src_index.resize(src.frames.size());
+          std::iota(src_index.begin(), src_index.end(), 0);
         }
-        a = b;
+        const std::uint64_t seed = opt.seed * 1000003ull + static_cast<std::uint64_t>(copy) * 7919ull + static_cast<std::uint64_t>(c) +
+                                   static_cast<std::uint64_t>(ti) * 104729ull;
+        std::vector<TrackerFrame> f = simulate_tracker(clean, model, seed);
+        if (opt.stabilise) {
+          PerformerStabiliser st(opt.stabiliser);
+          for (auto& x : f) st.apply(x);
+        }
+        const std::string tag = "~tracker" + std::to_string(copy) + (tempo == 1.0 ? std::string() : "@" + std::to_string(tempo).substr(0, 4));
+        auto label_of = [&](std::size_t k) { return src.source_label[static_cast<std::size_t>(db.source_frame(src, src_index[k]))]; };
+        auto outside_of = [&](std::size_t k) { return src.source_outside[static_cast<std::size_t>(db.source_frame(src, src_index[k]))] != 0; };
+        // per source label run, so segments of other motions keep their labels
+        std::size_t a = 0;
+        int part = 0;
+        while (a < f.size()) {
+          const int la = label_of(a);
+          const bool oa = outside_of(a);
+          std::size_t b = a + 1;
+          while (b < f.size() && label_of(b) == la) ++b;
+          if (b - a >= 2 && (la >= 0 || oa)) {
+            db.add_frames(src.name + tag + "#" + std::to_string(part++), src.subject + opt.subject_suffix, la >= 0 ? la : kLabelNone,
+                          std::vector<TrackerFrame>(f.begin() + static_cast<long>(a), f.begin() + static_cast<long>(b)), la < 0);
+            added.push_back(static_cast<int>(db.clips.size()) - 1);
+            if (source_clip) source_clip->push_back(c);
+          }
+          a = b;
+        }
       }
-    }
   return added;
 }
+
+/// Training in tracker space, as build_puppet does it (PuppetConfig::tracker_space; issue 12 item
+/// 2, docs/tracker-model.md): simulated tracker copies of every database clip enter the training
+/// set as performer clips, and the per-part HC and DM thresholds are recalibrated on them
+/// (calibrate_performer_thresholds at `percentile` x `slack`). Offline.
+struct TrackerSpaceOptions {
+  enum Use { kAuto = 0, kOn = 1, kOff = 2 };
+  /// kAuto (the default): on for tracker input (`tracker_input`) when the sources hold no
+  /// performer take — the user with clips and a tracker and no examples. Performer takes
+  /// (MIMICRY examples, teach takes) keep today's path: with MIMICRY examples the copies were
+  /// measured to hurt walks and waves (docs/tracker-model.md).
+  Use use = kAuto;
+  /// The character is driven by a body tracker (false: mocap, e.g. a simulated performer from
+  /// clips; kAuto then leaves the copies out and the mocap thresholds stand).
+  bool tracker_input = true;
+  TrackerModel model;
+  TrackerCopyOptions copies;
+  double percentile = 0.99;  ///< per-part threshold quantile of the copies' cross-subject part distances
+  /// Threshold factor. 2.0: chosen on the shared Kinect recordings (puppetry-kinect-eval
+  /// --no-examples --tracker-model --slack 1.5 / 1.75 / 2 / 2.5; tuned on that evaluation set, no
+  /// held-out set): the copies' spread is narrower than real persons' (docs/tracker-model.md).
+  double slack = 2.0;
+  /// The tracker's mean standing pose (after the tilt correction), for the joint definitions
+  /// (tracker_joint_definitions from the database's idle pose); not valid() = none.
+  BodyProportions tracker_standing;
+
+  /// Whether build_puppet trains in tracker space for these sources.
+  bool enabled(bool has_performer_takes) const {
+    if (use == kOn) return true;
+    if (use == kOff) return false;
+    return tracker_input && !has_performer_takes;
+  }
+};
 
 }  // namespace puppetry

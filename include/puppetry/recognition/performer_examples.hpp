@@ -199,12 +199,16 @@ inline RecogniserConfig performer_recogniser_config() {
 /// `percentile` quantile (x slack) of the part distance of those windows to the nearest of
 /// the motion's `part_candidates` nearest training windows of another subject (the runtime
 /// rule); the DM threshold (RecogniserModel::dm_threshold) likewise at `dm_percentile` (default:
-/// the larger of `percentile` and the model's config.dm_percentile). Other motions keep their
-/// thresholds. Returns the number of motions recalibrated.
+/// the larger of `percentile` and the model's config.dm_percentile). `clip_group` (optional, per
+/// database clip): a motion whose performer windows come from one subject is calibrated across
+/// groups instead (a window against the other groups' windows), when it has two or more — for
+/// tracker copies of a one-actor database, group = the clip copied (its mocap and its copies
+/// alike). Other motions keep their thresholds. Returns the number of motions recalibrated.
 template <class Features>
 int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Features>& db,
                                    const std::vector<std::uint8_t>& performer_clip, double percentile = 0.99,
-                                   double slack = 1.0, int max_samples = 2000, double dm_percentile = -1.0) {
+                                   double slack = 1.0, int max_samples = 2000, double dm_percentile = -1.0,
+                                   const std::vector<int>* clip_group = nullptr) {
   if (dm_percentile < 0) dm_percentile = std::max(percentile, M.config.dm_percentile);
   const int n = M.size();
   std::vector<int> subj(static_cast<std::size_t>(n));
@@ -212,6 +216,10 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
   auto is_perf = [&](int i) {
     const int c = M.clip[static_cast<std::size_t>(i)];
     return c >= 0 && c < static_cast<int>(performer_clip.size()) && performer_clip[static_cast<std::size_t>(c)];
+  };
+  auto group_of = [&](int i) {
+    const int c = M.clip[static_cast<std::size_t>(i)];
+    return clip_group && c >= 0 && c < static_cast<int>(clip_group->size()) ? (*clip_group)[static_cast<std::size_t>(c)] : c;
   };
   const int K = M.pool_size();  // the runtime rule's candidates (RecogniserModel::part_distances_to)
   int done = 0;
@@ -229,7 +237,18 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
         if (std::find(subjects.begin(), subjects.end(), subj[static_cast<std::size_t>(i)]) == subjects.end())
           subjects.push_back(subj[static_cast<std::size_t>(i)]);
       }
-    if (subjects.size() < 2) continue;
+    // across subjects; with one subject, across clip groups (when given and two or more)
+    bool by_group = false;
+    if (subjects.size() < 2) {
+      if (!clip_group) continue;
+      std::vector<int> groups;
+      for (int i : perf) {
+        const int g = group_of(i);
+        if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+      }
+      if (groups.size() < 2) continue;
+      by_group = true;
+    }
     const int stride = std::max<int>(1, static_cast<int>((perf.size() + max_samples - 1) / max_samples));
     std::vector<std::vector<double>> samples(kBodyPartCount);
     for (std::size_t a = 0; a < perf.size(); a += static_cast<std::size_t>(stride)) {
@@ -237,7 +256,7 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
       const auto yi = M.Y.col(i);
       int found = 0;
       for (int j = b; j < e; ++j) {
-        if (subj[static_cast<std::size_t>(j)] == subj[static_cast<std::size_t>(i)]) continue;
+        if (by_group ? group_of(j) == group_of(i) : subj[static_cast<std::size_t>(j)] == subj[static_cast<std::size_t>(i)]) continue;
         const float v = (M.Y.col(j) - yi).squaredNorm();
         if (found < K) {
           int p = found++;
