@@ -23,6 +23,7 @@ const char* kUsage =
     "  --tracker-model        simulated tracker copies of the CMU clips in training, thresholds calibrated on them\n"
     "  --tracker-copies N     copies per clip [1]; --tracker-noise F noise x F [1]; --tracker-tilt DEG [2]\n"
     "  --tracker-tempi T,T,.. a copy per playback tempo (< 1 slower) [1]\n"
+    "  --shipped-standing     joint definitions from kinect_v1_standing() (all 14 persons) instead of the training persons' mean\n"
     "  --no-tracker-joints    tracker model without the joint definitions (persons' mean standing pose)\n"
     "  --percentile Q         per-part threshold quantile on the tracker windows [0.99]\n"
     "  --slack S              per-part threshold factor [1]\n"
@@ -33,6 +34,7 @@ const char* kUsage =
     "  --part-subwindows N --part-pool N --part-percentile Q   the part rule (RecogniserConfig)\n"
     "  --travel-weight W      root travel block weight [32: performer_recogniser_config()]; 0 = off (RecogniserConfig{})\n"
     "  --still-travel V       standing = still and the root travelling at most V m/s [0.15]; 0: no travel test\n"
+    "  --print-standing       print the mean standing pose over the recordings (tilt-corrected; kinect_v1_standing()) and exit\n"
     "  --per-subject          print every fold\n"
     "  --diag                 recognised motions and HC parts per category\n"
     "  --quiet\n";
@@ -94,7 +96,7 @@ int main(int argc, char** argv) {
   try {
     performer::KinectEvalOptions opt;
     std::string cmu = data_dir() + "/cmu/INDEX.tsv", mim = data_dir() + "/kinect/MIMICRY.tsv";
-    bool per_subject = false, diag = false;
+    bool per_subject = false, diag = false, print_standing = false;
     performer::MimicryOptions mo;
     for (int a = 1; a < argc; ++a) {
       const std::string o = argv[a];
@@ -125,6 +127,7 @@ int main(int argc, char** argv) {
         opt.threshold_slack = ts.slack;
       }
       else if (o == "--no-tracker-joints") opt.tracker_joints = false;
+      else if (o == "--shipped-standing") opt.tracker_standing = kinect_v1_standing();
       else if (o == "--tracker-copies") opt.tracker_copies.copies = static_cast<int>(num(o, val()));
       else if (o == "--tracker-tempi") {
         opt.tracker_copies.tempi.clear();
@@ -155,6 +158,7 @@ int main(int argc, char** argv) {
       else if (o == "--dm-parts") { opt.config.dm_out_parts = static_cast<int>(num(o, val())); opt.hysteresis.dm_parts = opt.config.dm_out_parts; }
       else if (o == "--still-travel") mo.still_travel = num(o, val());
       else if (o == "--per-subject") per_subject = true;
+      else if (o == "--print-standing") print_standing = true;
       else if (o == "--diag") diag = true;
       else if (o == "--quiet") opt.progress = false;
       else if (o == "--help" || o == "-h") { std::printf("%s", kUsage); return 0; }
@@ -163,6 +167,25 @@ int main(int argc, char** argv) {
     opt.config.validate();
     const auto db = performer::load_cmu(cmu, opt.config, opt.progress);
     const auto set = performer::load_mimicry(mim, mo);
+    if (print_standing) {
+      // every person once, their standing pose after the tilt correction (as the tracker model's joint definitions)
+      const BodyProportions idle = database_idle_proportions(db);
+      CalibrationOptions cp;
+      cp.proportions = true;
+      // each recording's person once per recording, as evaluate_kinect's folds weight them
+      std::vector<BodyProportions> persons;
+      auto cal = performer::calibrate_persons(set, &idle, cp);
+      for (const auto& r : set.recordings)
+        if (cal.count(r.person) && cal[r.person].calibration.has_proportions) persons.push_back(cal[r.person].calibration.performer);
+      const BodyProportions m = mean_proportions(persons);
+      std::printf("// %zu recordings (%zu persons), mean standing pose; per TrackerJoint: offset from the parent (heading frame, m), length (m)\n",
+                  persons.size(), cal.size());
+      for (int j = 0; j < kTrackerJointCount; ++j)
+        std::printf("{%.4f, %.4f, %.4f, %.4f},\n", m.offset[static_cast<std::size_t>(j)].x(), m.offset[static_cast<std::size_t>(j)].y(),
+                    m.offset[static_cast<std::size_t>(j)].z(), m.length[static_cast<std::size_t>(j)]);
+      std::printf("height %.4f\n", m.height);
+      return 0;
+    }
     const auto r = performer::evaluate_kinect(db, set, opt);
     std::printf("puppetry-kinect-eval: leave-one-subject-out over %zu Kinect subjects, window %.0f ms, %.1f s\n",
                 r.subjects.size(), opt.config.window_ms, r.seconds);

@@ -57,6 +57,13 @@ TEST_CASE("build_puppet: clips and a tracker, no examples: trained in tracker sp
     CHECK(a.dm_threshold(walk, p) >= a.threshold(walk, p));
   }
   CHECK((c.threshold - b.threshold).cwiseAbs().maxCoeff() == 0.0);  // mocap input: exactly the mocap model
+  // the joint definitions (default: the Kinect v1 mean standing pose) move the copies' joints
+  REQUIRE(on.tracker_space.tracker_standing.valid());
+  PuppetConfig no_joints;
+  no_joints.tracker_space.tracker_standing = BodyProportions{};
+  const auto m_nj = build_puppet(src, no_joints);
+  CHECK(m_nj->report.windows == m_on->report.windows);
+  CHECK((m_nj->recogniser_model->threshold - a.threshold).cwiseAbs().maxCoeff() > 0.0);
   // the tracker-space model runs: a window of a copy of a walk clip is recognised as a walk
   Recogniser<> rec(m_on->recogniser_model);
   MotionDatabase<HeadingFeatures> db(m_on->motions, HeadingFeatures(a.config.parts));

@@ -42,6 +42,9 @@ struct KinectEvalOptions {
   TrackerModel tracker;
   TrackerCopyOptions tracker_copies;
   bool tracker_joints = true;     ///< with tracker_model: the copies' joints mapped onto the training persons' mean standing pose
+  /// With tracker_model and tracker_joints: this standing pose instead of the training persons'
+  /// mean (e.g. kinect_v1_standing(), which includes the held-out subject); not valid() = the mean.
+  BodyProportions tracker_standing;
   double threshold_percentile = 0.99;
   double threshold_slack = 1.0;
   PartHysteresisOptions hysteresis;  // on 0.3 s, off 0.6 s
@@ -163,7 +166,7 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
         for (const auto& r : set.recordings)
           if (r.subject != subject && standing_pose.count(r.person) && standing_pose[r.person].calibration.has_proportions)
             others.push_back(standing_pose[r.person].calibration.performer);
-        tm.joint_definitions = tracker_joint_definitions(idle, mean_proportions(others));
+        tm.joint_definitions = tracker_joint_definitions(idle, opt.tracker_standing.valid() ? opt.tracker_standing : mean_proportions(others));
       }
       tracker_clips = add_tracker_copies(db, tm, opt.tracker_copies);
     }

@@ -214,8 +214,9 @@ inline std::shared_ptr<const PuppetModel> build_puppet(const PuppetSources& src,
     // are recalibrated on them (docs/tracker-model.md)
     const TrackerSpaceOptions& ts = config.tracker_space;
     TrackerModel tm = ts.model;
-    if (ts.tracker_standing.valid() && M.idle_proportions.valid())
-      tm.joint_definitions = tracker_joint_definitions(M.idle_proportions, ts.tracker_standing);
+    if (ts.tracker_standing.valid() && M.idle_proportions.valid() && ts.tracker_standing.height > 0)
+      tm.joint_definitions = tracker_joint_definitions(
+          M.idle_proportions, scaled_proportions(ts.tracker_standing, M.idle_proportions.height / ts.tracker_standing.height));
     std::vector<int> source;
     const std::vector<int> copies = add_tracker_copies(db, tm, ts.copies, {}, &source);
     performer_clip.resize(db.clips.size(), 0);

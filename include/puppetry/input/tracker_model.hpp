@@ -125,6 +125,49 @@ inline BodyProportions mean_proportions(const std::vector<BodyProportions>& v) {
   return m;
 }
 
+/// The Kinect v1 mean standing pose, for the tracker model's joint definitions when no tracker
+/// frames are at hand (build_puppet's default, TrackerSpaceOptions::tracker_standing): the mean
+/// over the 14 persons of the shared UTKinect / MSR Action3D recordings of each person's standing
+/// pose after the tilt correction (`puppetry-kinect-eval --print-standing`, docs/tracker-model.md).
+/// Per TrackerJoint: offset from its parent in the heading frame (m) and segment length (m).
+inline BodyProportions kinect_v1_standing() {
+  static const double v[kTrackerJointCount][4] = {
+      {-0.0069, 0.2054, -0.0009, 0.2105},
+      {0.0035, 0.2069, 0.0221, 0.2142},
+      {0.1713, -0.0915, -0.0500, 0.2086},
+      {-0.1769, -0.0852, -0.0489, 0.2121},
+      {0.0575, -0.2505, 0.0399, 0.2724},
+      {-0.0647, -0.2315, 0.0483, 0.2711},
+      {-0.0363, -0.2792, 0.1254, 0.3379},
+      {0.0230, -0.2272, 0.1429, 0.3430},
+      {0.0000, 0.0000, 0.0000, 0.0000},
+      {0.1224, -0.2356, 0.0454, 0.2782},
+      {-0.1288, -0.2323, 0.0443, 0.2805},
+      {-0.0221, -0.5030, -0.0045, 0.5101},
+      {0.0204, -0.5090, 0.0006, 0.5148},
+      {-0.0069, -0.3865, -0.0245, 0.3948},
+      {0.0144, -0.3882, -0.0214, 0.3943},
+  };
+  BodyProportions b;
+  for (int j = 0; j < kTrackerJointCount; ++j) {
+    b.offset[static_cast<std::size_t>(j)] = Eigen::Vector3d(v[j][0], v[j][1], v[j][2]);
+    b.length[static_cast<std::size_t>(j)] = v[j][3];
+  }
+  b.height = 1.5397;
+  b.frames = 1;
+  return b;
+}
+
+/// `b` scaled by `f` (offsets, lengths, height): a standing pose at another body height.
+inline BodyProportions scaled_proportions(BodyProportions b, double f) {
+  for (int j = 0; j < kTrackerJointCount; ++j) {
+    b.offset[static_cast<std::size_t>(j)] *= f;
+    b.length[static_cast<std::size_t>(j)] *= f;
+  }
+  b.height *= f;
+  return b;
+}
+
 namespace detail {
 /// The limb segment group of joint j (its bone from the parent), -1 for trunk joints: the same
 /// factor for left and right.
@@ -320,8 +363,10 @@ struct TrackerSpaceOptions {
   /// held-out set): the copies' spread is narrower than real persons' (docs/tracker-model.md).
   double slack = 2.0;
   /// The tracker's mean standing pose (after the tilt correction), for the joint definitions
-  /// (tracker_joint_definitions from the database's idle pose); not valid() = none.
-  BodyProportions tracker_standing;
+  /// (tracker_joint_definitions from the database's idle pose); build_puppet scales it to the
+  /// database's idle height first (the Controller scales the performer to the character's
+  /// height). Default: kinect_v1_standing(); BodyProportions{} (not valid()) = none.
+  BodyProportions tracker_standing = kinect_v1_standing();
 
   /// Whether build_puppet trains in tracker space for these sources.
   bool enabled(bool has_performer_takes) const {
