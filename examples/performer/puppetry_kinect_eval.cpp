@@ -23,7 +23,7 @@ const char* kUsage =
     "  --tracker-model        simulated tracker copies of the CMU clips in training, thresholds calibrated on them\n"
     "  --tracker-copies N     copies per clip [1]; --tracker-noise F noise x F [1]; --tracker-tilt DEG [2]\n"
     "  --tracker-tempi T,T,.. a copy per playback tempo (< 1 slower) [1]\n"
-    "  --shipped-standing     joint definitions from kinect_v1_standing() (all 14 persons) instead of the training persons' mean\n"
+    "  --shipped-standing     joint definitions from kinect_v1_standing() (all 61 recordings) instead of the training persons' mean\n"
     "  --no-tracker-joints    tracker model without the joint definitions (persons' mean standing pose)\n"
     "  --percentile Q         per-part threshold quantile on the tracker windows [0.99]\n"
     "  --slack S              per-part threshold factor [1]\n"

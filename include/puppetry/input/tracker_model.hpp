@@ -127,33 +127,34 @@ inline BodyProportions mean_proportions(const std::vector<BodyProportions>& v) {
 
 /// The Kinect v1 mean standing pose, for the tracker model's joint definitions when no tracker
 /// frames are at hand (build_puppet's default, TrackerSpaceOptions::tracker_standing): the mean
-/// over the 14 persons of the shared UTKinect / MSR Action3D recordings of each person's standing
-/// pose after the tilt correction (`puppetry-kinect-eval --print-standing`, docs/tracker-model.md).
+/// over the 61 shared UTKinect / MSR Action3D recordings (14 persons) of the recording's person's
+/// standing pose after the tilt correction, weighted per recording as puppetry-kinect-eval's folds
+/// weight it (`puppetry-kinect-eval --print-standing`, docs/tracker-model.md).
 /// Per TrackerJoint: offset from its parent in the heading frame (m) and segment length (m).
 inline BodyProportions kinect_v1_standing() {
   static const double v[kTrackerJointCount][4] = {
-      {-0.0069, 0.2054, -0.0009, 0.2105},
-      {0.0035, 0.2069, 0.0221, 0.2142},
-      {0.1713, -0.0915, -0.0500, 0.2086},
-      {-0.1769, -0.0852, -0.0489, 0.2121},
-      {0.0575, -0.2505, 0.0399, 0.2724},
-      {-0.0647, -0.2315, 0.0483, 0.2711},
-      {-0.0363, -0.2792, 0.1254, 0.3379},
-      {0.0230, -0.2272, 0.1429, 0.3430},
+      {-0.0083, 0.2149, -0.0221, 0.2201},
+      {0.0063, 0.2088, 0.0568, 0.2203},
+      {0.1766, -0.0808, -0.0880, 0.2176},
+      {-0.1822, -0.0678, -0.0878, 0.2183},
+      {0.0543, -0.2610, 0.0474, 0.2761},
+      {-0.0622, -0.2535, 0.0399, 0.2758},
+      {-0.0376, -0.3189, 0.1205, 0.3523},
+      {0.0233, -0.2899, 0.1195, 0.3556},
       {0.0000, 0.0000, 0.0000, 0.0000},
-      {0.1224, -0.2356, 0.0454, 0.2782},
-      {-0.1288, -0.2323, 0.0443, 0.2805},
-      {-0.0221, -0.5030, -0.0045, 0.5101},
-      {0.0204, -0.5090, 0.0006, 0.5148},
-      {-0.0069, -0.3865, -0.0245, 0.3948},
-      {0.0144, -0.3882, -0.0214, 0.3943},
+      {0.1598, -0.2038, 0.0539, 0.2691},
+      {-0.1715, -0.1968, 0.0537, 0.2724},
+      {-0.0594, -0.5229, 0.0195, 0.5321},
+      {0.0572, -0.5295, 0.0100, 0.5368},
+      {-0.0060, -0.4047, -0.0181, 0.4164},
+      {0.0231, -0.4088, -0.0272, 0.4162},
   };
   BodyProportions b;
   for (int j = 0; j < kTrackerJointCount; ++j) {
     b.offset[static_cast<std::size_t>(j)] = Eigen::Vector3d(v[j][0], v[j][1], v[j][2]);
     b.length[static_cast<std::size_t>(j)] = v[j][3];
   }
-  b.height = 1.5397;
+  b.height = 1.5570;
   b.frames = 1;
   return b;
 }
