@@ -18,8 +18,12 @@ const char* kUsage =
     "  --proportions          map each subject's standing pose onto the CMU idle pose (off by default)\n"
     "  ablation: --no-tilt --no-heading-filter --no-height-filter --no-examples\n"
     "            --no-standing-examples --no-performer-thresholds --no-hysteresis\n"
+    "  --tracker-space        a clip database and a tracker, no examples, as build_puppet trains by default:\n"
+    "                         --no-examples --tracker-model with TrackerSpaceOptions' percentile and slack [0.99, 2]\n"
     "  --tracker-model        simulated tracker copies of the CMU clips in training, thresholds calibrated on them\n"
     "  --tracker-copies N     copies per clip [1]; --tracker-noise F noise x F [1]; --tracker-tilt DEG [2]\n"
+    "  --tracker-tempi T,T,.. a copy per playback tempo (< 1 slower) [1]\n"
+    "  --shipped-standing     joint definitions from kinect_v1_standing() (all 61 recordings) instead of the training persons' mean\n"
     "  --no-tracker-joints    tracker model without the joint definitions (persons' mean standing pose)\n"
     "  --percentile Q         per-part threshold quantile on the tracker windows [0.99]\n"
     "  --slack S              per-part threshold factor [1]\n"
@@ -30,6 +34,7 @@ const char* kUsage =
     "  --part-subwindows N --part-pool N --part-percentile Q   the part rule (RecogniserConfig)\n"
     "  --travel-weight W      root travel block weight [32: performer_recogniser_config()]; 0 = off (RecogniserConfig{})\n"
     "  --still-travel V       standing = still and the root travelling at most V m/s [0.15]; 0: no travel test\n"
+    "  --print-standing       print the mean standing pose over the recordings (tilt-corrected; kinect_v1_standing()) and exit\n"
     "  --per-subject          print every fold\n"
     "  --diag                 recognised motions and HC parts per category\n"
     "  --quiet\n";
@@ -91,7 +96,7 @@ int main(int argc, char** argv) {
   try {
     performer::KinectEvalOptions opt;
     std::string cmu = data_dir() + "/cmu/INDEX.tsv", mim = data_dir() + "/kinect/MIMICRY.tsv";
-    bool per_subject = false, diag = false;
+    bool per_subject = false, diag = false, print_standing = false;
     performer::MimicryOptions mo;
     for (int a = 1; a < argc; ++a) {
       const std::string o = argv[a];
@@ -112,8 +117,27 @@ int main(int argc, char** argv) {
       else if (o == "--no-performer-thresholds") opt.performer_thresholds = false;
       else if (o == "--no-hysteresis") opt.hysteresis.enabled = false;
       else if (o == "--tracker-model") opt.tracker_model = true;
+      else if (o == "--tracker-space") {
+        const TrackerSpaceOptions ts;
+        opt.examples = false;
+        opt.tracker_model = true;
+        opt.tracker = ts.model;
+        opt.tracker_copies = ts.copies;
+        opt.threshold_percentile = ts.percentile;
+        opt.threshold_slack = ts.slack;
+      }
       else if (o == "--no-tracker-joints") opt.tracker_joints = false;
+      else if (o == "--shipped-standing") opt.tracker_standing = kinect_v1_standing();
       else if (o == "--tracker-copies") opt.tracker_copies.copies = static_cast<int>(num(o, val()));
+      else if (o == "--tracker-tempi") {
+        opt.tracker_copies.tempi.clear();
+        std::string v = val();
+        for (std::size_t p = 0; p <= v.size();) {
+          const std::size_t q = std::min(v.find(',', p), v.size());
+          opt.tracker_copies.tempi.push_back(num(o, v.substr(p, q - p)));
+          p = q + 1;
+        }
+      }
       else if (o == "--tracker-noise") opt.tracker.noise_scale = num(o, val());
       else if (o == "--tracker-tilt") opt.tracker.tilt_sd_deg = num(o, val());
       else if (o == "--percentile") opt.threshold_percentile = num(o, val());
@@ -134,6 +158,7 @@ int main(int argc, char** argv) {
       else if (o == "--dm-parts") { opt.config.dm_out_parts = static_cast<int>(num(o, val())); opt.hysteresis.dm_parts = opt.config.dm_out_parts; }
       else if (o == "--still-travel") mo.still_travel = num(o, val());
       else if (o == "--per-subject") per_subject = true;
+      else if (o == "--print-standing") print_standing = true;
       else if (o == "--diag") diag = true;
       else if (o == "--quiet") opt.progress = false;
       else if (o == "--help" || o == "-h") { std::printf("%s", kUsage); return 0; }
@@ -142,6 +167,25 @@ int main(int argc, char** argv) {
     opt.config.validate();
     const auto db = performer::load_cmu(cmu, opt.config, opt.progress);
     const auto set = performer::load_mimicry(mim, mo);
+    if (print_standing) {
+      // every person once, their standing pose after the tilt correction (as the tracker model's joint definitions)
+      const BodyProportions idle = database_idle_proportions(db);
+      CalibrationOptions cp;
+      cp.proportions = true;
+      // each recording's person once per recording, as evaluate_kinect's folds weight them
+      std::vector<BodyProportions> persons;
+      auto cal = performer::calibrate_persons(set, &idle, cp);
+      for (const auto& r : set.recordings)
+        if (cal.count(r.person) && cal[r.person].calibration.has_proportions) persons.push_back(cal[r.person].calibration.performer);
+      const BodyProportions m = mean_proportions(persons);
+      std::printf("// %zu recordings (%zu persons), mean standing pose; per TrackerJoint: offset from the parent (heading frame, m), length (m)\n",
+                  persons.size(), cal.size());
+      for (int j = 0; j < kTrackerJointCount; ++j)
+        std::printf("{%.4f, %.4f, %.4f, %.4f},\n", m.offset[static_cast<std::size_t>(j)].x(), m.offset[static_cast<std::size_t>(j)].y(),
+                    m.offset[static_cast<std::size_t>(j)].z(), m.length[static_cast<std::size_t>(j)]);
+      std::printf("height %.4f\n", m.height);
+      return 0;
+    }
     const auto r = performer::evaluate_kinect(db, set, opt);
     std::printf("puppetry-kinect-eval: leave-one-subject-out over %zu Kinect subjects, window %.0f ms, %.1f s\n",
                 r.subjects.size(), opt.config.window_ms, r.seconds);
