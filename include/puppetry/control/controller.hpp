@@ -605,7 +605,3 @@ class Controller {
 };
 
 }  // namespace puppetry
-
-// --- compiled unit (packaging): extern templates when puppetry::compiled is linked ---
-#define PUPPETRY_EXTERN_CONTROLLER
-#include <puppetry/detail/compiled.hpp>

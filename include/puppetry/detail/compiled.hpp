@@ -1,8 +1,9 @@
 // The types puppetry::compiled (src/instantiate.cpp) instantiates once, declared `extern
 // template` for translation units that link it (CMake defines PUPPETRY_COMPILED for them), so a
-// program that only drives a character does not instantiate the default recogniser, controller
-// and searches again. The list is stated once here; each heavy header includes this file at its
-// end with its own PUPPETRY_EXTERN_* switch (docs/building.md "The compiled unit").
+// program does not instantiate the default recogniser and searches again (a program that drives
+// a character uses the Character facade, character.hpp, whose Controllers are compiled there).
+// The list is stated once here; each heavy header includes this file at its end with its own
+// PUPPETRY_EXTERN_* switch (docs/building.md "The compiled unit").
 // No include guard on purpose: each including header expands only its own block.
 #if defined(PUPPETRY_COMPILED) && !defined(PUPPETRY_COMPILED_INSTANTIATING)
 
@@ -10,20 +11,6 @@
 #define PUPPETRY_EXTERN_RECOGNISER_DONE
 namespace puppetry {
 extern template class Recogniser<BruteForceSearch>;
-}  // namespace puppetry
-#endif
-
-#if defined(PUPPETRY_EXTERN_CONTROLLER) && !defined(PUPPETRY_EXTERN_CONTROLLER_DONE)
-#define PUPPETRY_EXTERN_CONTROLLER_DONE
-namespace puppetry {
-extern template class Controller<ScriptedRecogniser>;
-}  // namespace puppetry
-#endif
-
-#if defined(PUPPETRY_EXTERN_CONTROLLER) && defined(PUPPETRY_EXTERN_RECOGNISER) && !defined(PUPPETRY_EXTERN_CONTROLLER_RECOGNISER_DONE)
-#define PUPPETRY_EXTERN_CONTROLLER_RECOGNISER_DONE
-namespace puppetry {
-extern template class Controller<Recogniser<BruteForceSearch>>;
 }  // namespace puppetry
 #endif
 
