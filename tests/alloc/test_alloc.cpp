@@ -186,12 +186,14 @@ puppetry::TrackerFrame motion_frame(int motion, int k, double rate = 30.0) { ret
 
 }  // namespace
 
-TEST_CASE("alloc: default Recogniser::push allocates nothing after construction (both part rules)", "[alloc]") {
+TEST_CASE("alloc: default Recogniser::push allocates nothing after construction (both part rules, both hypothesis paths)", "[alloc]") {
   using namespace puppetry;
-  for (bool whole_window : {false, true}) {
-    INFO((whole_window ? "whole-window part rule" : "default sub-window part rule"));
+  for (int variant = 0; variant < 3; ++variant) {
+    const bool whole_window = variant == 1;
+    INFO((whole_window ? "whole-window part rule" : "default sub-window part rule") << (variant == 2 ? ", hypotheses on MC windows too" : ""));
     RecogniserConfig cfg;
     if (whole_window) cfg.whole_window_parts();
+    if (variant == 2) cfg.mc_skip_cost = 0.0;  // the full hypothesis vote wherever it can matter
     cfg.window_ms = 256.0;
     const std::vector<std::string> motions = {"idle", "walk_forward", "run_forward"};
     MotionDatabase<HeadingFeatures> db(motions, HeadingFeatures(cfg.parts), 30.0);

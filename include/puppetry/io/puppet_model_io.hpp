@@ -25,7 +25,7 @@
 
 namespace puppetry {
 
-inline constexpr std::uint32_t kPuppetModelVersion = 2;  // 2: RecogniserConfig field by field (hypotheses), Zv
+inline constexpr std::uint32_t kPuppetModelVersion = 3;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost
 
 namespace model_io {
 
@@ -149,6 +149,7 @@ void describe(A& a, RecogniserConfig& c) {
   describe(a, c.max_calibration_windows), describe(a, c.local_scale), describe(a, c.search_every), describe(a, c.part_pool);
   describe(a, c.part_subwindows), describe(a, c.hypotheses), describe(a, c.vote_pool), describe(a, c.part_penalty);
   describe(a, c.switch_margin);
+  describe(a, c.mc_skip_cost);
 }
 template <class A>
 void describe(A& a, RecogniserModel& m) {

@@ -160,6 +160,23 @@ struct HeadingFeatures {
 
   static double wrap_angle(double a) { return puppetry::wrap_angle(a); }  ///< core/angles.hpp
 
+  /// The heading of one frame as a unit vector: (cos, sin) of heading_yaw(f) without the atan2
+  /// (cos = L_x / |L|, sin = -L_z / |L| of the floor-projected left direction L); the fallback
+  /// (fc, fs) when the hip and shoulder lines are degenerate.
+  static void heading_dir(const TrackerFrame& f, double fc, double fs, double& c, double& s) {
+    const double lx = (f.position[kLeftHip].x() - f.position[kRightHip].x()) + (f.position[kLeftShoulder].x() - f.position[kRightShoulder].x());
+    const double lz = (f.position[kLeftHip].z() - f.position[kRightHip].z()) + (f.position[kLeftShoulder].z() - f.position[kRightShoulder].z());
+    const double q = lx * lx + lz * lz;
+    if (!(q > 1e-12) || !std::isfinite(q)) {
+      c = fc;
+      s = fs;
+      return;
+    }
+    const double inv = 1.0 / std::sqrt(q);
+    c = lx * inv;
+    s = -lz * inv;
+  }
+
   /// Same over frames[0..n) of any indexable sequence (offline use: a clip's frames).
   template <class FrameAt>
   void compute_range(FrameAt&& frame, int n, double rate_hz, double* out) const {
@@ -176,15 +193,18 @@ struct HeadingFeatures {
     const double nominal_dt = rate_hz > 0 ? 1.0 / rate_hz : 1.0 / 30.0;
 
     // positions: frames 0..n-1 in P runs
-    double prev_yaw = heading_yaw(frame(0));
+    // headings as unit vectors (heading_dir: the same frame as heading_yaw, no trigonometry);
+    // a degenerate frame takes frame 0's heading (yaw 0 when that one is degenerate too)
+    double c_first, s_first;
+    heading_dir(frame(0), 1.0, 0.0, c_first, s_first);
     for (int c = 0; c < parts; ++c) {
       int a, b;
       run(n, c, a, b);
       const double inv = 1.0 / (b - a);
       for (int t = a; t < b; ++t) {
         const TrackerFrame& f = frame(t);
-        const double psi = heading_yaw(f, prev_yaw);
-        const double cs = std::cos(psi), sn = std::sin(psi);
+        double cs, sn;
+        heading_dir(f, c_first, s_first, cs, sn);
         const Eigen::Vector3d& r = f.position[kRoot];
         for (int k = 0; k < kJoints; ++k) {
           const Eigen::Vector3d d = f.position[joint_of_slot(k)] - r;
@@ -208,9 +228,9 @@ struct HeadingFeatures {
         const TrackerFrame& f1 = frame(s + 1);
         double dt = f1.time - f0.time;
         if (!(dt > 1e-6) || !std::isfinite(dt)) dt = nominal_dt;
-        const double psi0 = heading_yaw(f0);
-        const double psi1 = heading_yaw(f1, psi0);
-        const double cs = std::cos(psi1), sn = std::sin(psi1);
+        double c0, s0, cs, sn;
+        heading_dir(f0, 1.0, 0.0, c0, s0);
+        heading_dir(f1, c0, s0, cs, sn);
         const Eigen::Vector3d& r0 = f0.position[kRoot];
         const Eigen::Vector3d& r1 = f1.position[kRoot];
         for (int k = 0; k < kJoints; ++k) {
@@ -222,7 +242,10 @@ struct HeadingFeatures {
           o[1] += inv * v.y();
           o[2] += inv * (sn * v.x() + cs * v.z());
         }
-        yaw[c] += inv * wrap_angle(psi1 - psi0) / dt;
+        // wrap_angle(psi1 - psi0): the angle from heading 0 to heading 1, in [-pi, pi)
+        double dpsi = std::atan2(c0 * sn - s0 * cs, c0 * cs + s0 * sn);
+        if (dpsi >= 3.14159265358979323846) dpsi = -3.14159265358979323846;
+        yaw[c] += inv * dpsi / dt;
         travel_dt += dt;
         vert[c] += inv * (r1.y() - r0.y()) / dt;
         vspeed[c] += inv * std::abs(r1.y() - r0.y()) / dt;
@@ -233,6 +256,61 @@ struct HeadingFeatures {
       travel[c] = travel_dt > 0 ? std::sqrt(dr.x() * dr.x() + dr.z() * dr.z()) / travel_dt : 0.0;
       travel[c] = std::max(0.0, travel[c] - travel_dead_zone);
     }
+  }
+
+  /// One-run features (this->parts == 1) of a window of n frames from the features `fine_out`
+  /// that `fine` (more runs, same rate and dead zone) computed over the same frames: every block
+  /// but travel is a mean over the frames (differences), i.e. the run-length-weighted mean of the
+  /// fine runs' means; travel is taken from the first and last root positions. Equal to
+  /// compute_range() to rounding, without a second pass over the frames. False (out untouched)
+  /// when the runs do not partition the window (n - 1 < fine.parts) or the layouts do not fit.
+  template <class FrameAt>
+  bool merge_runs(const HeadingFeatures& fine, const double* fine_out, FrameAt&& frame, int n, double rate_hz, double* out) const {
+    if (parts != 1 || fine.parts < 2 || n - 1 < fine.parts || fine.travel_dead_zone != travel_dead_zone) return false;
+    const int P = fine.parts, m = n - 1, J3 = kJoints * 3;
+    const int fpj = P * J3;
+    const double* fpos = fine_out;
+    const double* fvel = fine_out + fpj;
+    const double* fyaw = fine_out + 2 * fpj;
+    const double* fvert = fyaw + P;
+    const double* fvs = fvert + P;
+    const double* fspeed = fvs + P;
+    double* pos = out;
+    double* vel = out + J3;
+    double* yaw = out + 2 * J3;
+    double* vert = yaw + 1;
+    double* vspeed = vert + 1;
+    double* speed = vspeed + 1;
+    double* travel = speed + kJoints;
+    for (int d = 0; d < J3; ++d) pos[d] = vel[d] = 0.0;
+    for (int k = 0; k < kJoints; ++k) speed[k] = 0.0;
+    *yaw = *vert = *vspeed = 0.0;
+    for (int c = 0; c < P; ++c) {
+      int a, b;
+      fine.run(n, c, a, b);
+      const double wp = double(b - a) / n;
+      fine.run(m, c, a, b);
+      const double wv = double(b - a) / m;
+      for (int d = 0; d < J3; ++d) {
+        pos[d] += wp * fpos[c * J3 + d];
+        vel[d] += wv * fvel[c * J3 + d];
+      }
+      for (int k = 0; k < kJoints; ++k) speed[k] += wv * fspeed[c * kJoints + k];
+      *yaw += wv * fyaw[c];
+      *vert += wv * fvert[c];
+      *vspeed += wv * fvs[c];
+    }
+    const double nominal_dt = rate_hz > 0 ? 1.0 / rate_hz : 1.0 / 30.0;
+    double travel_dt = 0.0;
+    for (int s = 0; s < m; ++s) {
+      double dt = frame(s + 1).time - frame(s).time;
+      if (!(dt > 1e-6) || !std::isfinite(dt)) dt = nominal_dt;
+      travel_dt += dt;
+    }
+    const Eigen::Vector3d dr = frame(m).position[kRoot] - frame(0).position[kRoot];
+    *travel = travel_dt > 0 ? std::sqrt(dr.x() * dr.x() + dr.z() * dr.z()) / travel_dt : 0.0;
+    *travel = std::max(0.0, *travel - travel_dead_zone);
+    return true;
   }
 
   /// Bounds [a, b) of run c of P near-equal runs over m items (never empty when m >= 1).

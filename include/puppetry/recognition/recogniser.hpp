@@ -94,6 +94,13 @@ struct RecogniserConfig {
   /// A motion proposed by a hypothesis replaces the whole-body vote's only when its cost is lower
   /// by more than this.
   double switch_margin = 0.5;
+  /// Speed (issue 12 item 4): the other hypotheses are not voted when the whole-body vote's
+  /// motion explains the window with no part out at a cost <= this (they are always skipped at a
+  /// cost <= switch_margin, where they cannot change the decision). 0 = the full vote wherever
+  /// it can matter; 6 (the default; an MC cost is at most 6 parts x 1) = skip on every MC window:
+  /// measured on CMU segment-LOO, subject-LOO and --hybrid 60, the same figures as 0
+  /// (docs/recognition.md).
+  double mc_skip_cost = 6.0;
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
   /// both arms with the head.
@@ -142,6 +149,7 @@ struct RecogniserConfig {
     if (vote_pool < 1 || vote_pool > 256) throw Error("RecogniserConfig: vote_pool must be in 1..256");
     if (!(part_penalty >= 0) || !std::isfinite(part_penalty)) throw Error("RecogniserConfig: part_penalty must be >= 0");
     if (!(switch_margin >= 0) || !std::isfinite(switch_margin)) throw Error("RecogniserConfig: switch_margin must be >= 0");
+    if (!(mc_skip_cost >= 0)) throw Error("RecogniserConfig: mc_skip_cost must be >= 0");
   }
 };
 
@@ -272,36 +280,51 @@ struct RecogniserModel {
 struct BruteForceSearch {
   const RecogniserModel* m = nullptr;
   Eigen::VectorXf dist;
+  Eigen::VectorXf last_q;  ///< the query whose distances `dist` holds over [lo, hi)
+  Eigen::VectorXf score;   ///< squared distances of the columns scanned
+  Eigen::MatrixXf Yt;      ///< the model's Y transposed (n x dims, column-major)
+  int lo = 0, hi = 0;
 
   BruteForceSearch() = default;
-  explicit BruteForceSearch(const RecogniserModel& model) : m(&model), dist(model.size()) {}
+  explicit BruteForceSearch(const RecogniserModel& model)
+      : m(&model), dist(model.size()), last_q(Eigen::VectorXf::Zero(model.Y.rows())), score(model.size()), Yt(model.Y.transpose()) {}
 
   static const char* name() { return "brute"; }
 
-  /// The `k` nearest columns in [begin, end) to q (squared distances, ascending); returns how many.
+  /// The `k` nearest columns in [begin, end) to q (squared distances, ascending; ties: the lower
+  /// column first); returns how many. A query equal to the last one, within the columns it was
+  /// scored over, reuses those scores (the recogniser asks one window several times).
   int knn(const float* q, int k, int begin, int end, int* idx, float* d) {
     const int n = end - begin;
-    if (n <= 0) return 0;
+    if (n <= 0 || k <= 0) return 0;
     const int d_in = static_cast<int>(m->Y.rows());
     Eigen::Map<const Eigen::VectorXf> Q(q, d_in);
-    auto seg = dist.segment(begin, n);
-    seg.noalias() = m->Y.middleCols(begin, n).transpose() * Q;
+    if (!(begin >= lo && end <= hi && std::equal(q, q + d_in, last_q.data()))) {
+      dist.segment(begin, n).noalias() = Yt.middleRows(begin, n) * Q;  // column-major: vectorised over windows
+      last_q = Q;
+      lo = begin;
+      hi = end;
+    }
     const float qn = Q.squaredNorm();
-    int found = 0;
-    for (int i = 0; i < n; ++i) {
-      float v = m->ynorm[begin + i] - 2.0f * seg[i] + qn;
-      if (v < 0) v = 0;
-      if (found < k) {
-        int p = found++;
-        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
-        d[p] = v;
-        idx[p] = begin + i;
-      } else if (v < d[k - 1]) {
-        int p = k - 1;
-        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
-        d[p] = v;
-        idx[p] = begin + i;
+    float* v2 = score.data();
+    {
+      const float* dot = dist.data() + begin;
+      const float* yn = m->ynorm.data() + begin;
+      for (int i = 0; i < n; ++i) {  // vectorised: squared distances, clamped at 0
+        const float v = yn[i] - 2.0f * dot[i] + qn;
+        v2[i] = v < 0 ? 0.0f : v;
       }
+    }
+    int found = 0;
+    float worst = std::numeric_limits<float>::infinity();  // d[k - 1] once k are held
+    for (int i = 0; i < n; ++i) {
+      const float v = v2[i];
+      if (!(v < worst)) continue;
+      int p = found < k ? found++ : k - 1;
+      while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+      d[p] = v;
+      idx[p] = begin + i;
+      if (found == k) worst = d[k - 1];
     }
     return found;
   }
@@ -549,9 +572,10 @@ class Recogniser {
     slot_i_.resize(static_cast<std::size_t>(I * model_->config.vote_pool));
     slot_pd_.resize(static_cast<std::size_t>(I * model_->config.vote_pool * kBodyPartCount));
     zv_.resize(static_cast<std::size_t>(D));
+    sq_.resize(static_cast<std::size_t>(D));
     hyp_motion_.resize(model_->config.hypotheses.size());
     expl_i_.resize(static_cast<std::size_t>(2 * model_->pool_size()));
-    expl_d_.resize(static_cast<std::size_t>(model_->pool_size()));
+    expl_d_.resize(static_cast<std::size_t>(2 * model_->pool_size()));
     votes_.resize(static_cast<std::size_t>(model_->motion_count()));
     last_good_.fill(Eigen::Vector3d::Zero());
     ever_good_.fill(false);
@@ -598,8 +622,15 @@ class Recogniser {
       if (intention_.db_clip >= 0 && dt > 0) intention_.db_clip_time += dt;
       return intention_;
     }
-    model_->features.compute(window_, model_->rate, raw_.data());
-    if (model_->separate_part_features()) model_->part_features.compute(window_, model_->rate, rawp_.data());
+    // the part features first; the one-run search features are their run-weighted means (no
+    // second pass over the frames) when the runs partition the window
+    bool have_search = false;
+    if (model_->separate_part_features()) {
+      model_->part_features.compute(window_, model_->rate, rawp_.data());
+      have_search = model_->features.merge_runs(model_->part_features, rawp_.data(),
+                                                [&](int i) -> const TrackerFrame& { return window_[i]; }, window_.size(), model_->rate, raw_.data());
+    }
+    if (!have_search) model_->features.compute(window_, model_->rate, raw_.data());
     recognise(raw_.data(), rawp_.data(), intention_);
     return intention_;
   }
@@ -624,23 +655,45 @@ class Recogniser {
     M.space.standardise(raw, z_.data());
     M.space.project(z_.data(), y_.data());
     const int I = M.motion_count();
-    const int P = M.motion_pool();
     const int k = std::min(M.config.k, 64);
-    // each motion's P nearest windows (whole-body search features): one pass over the database
-    for (int c = 0; c < I; ++c)
-      pool_n_[static_cast<std::size_t>(c)] =
-          M.class_end[c] > M.class_begin[c]
-              ? search_.knn(y_.data(), P, M.class_begin[c], M.class_end[c], pool_i_.data() + c * P, pool_d_.data() + c * P)
-              : 0;
-    // hypothesis 0: the whole-body k-NN vote = the k nearest of the motions' pools
-    int found = 0;
-    for (int c = 0; c < I; ++c)
-      for (int a = 0; a < std::min(k, pool_n_[static_cast<std::size_t>(c)]); ++a)
-        insert_nearest(pool_d_[static_cast<std::size_t>(c * P + a)], pool_i_[static_cast<std::size_t>(c * P + a)], k, found);
-    if (found == 0) return;
     const int H = static_cast<int>(M.config.hypotheses.size());
+    const int P = M.motion_pool();
+    // hypothesis 0: the whole-body k-NN vote over the whole database (= the merge of the
+    // motions' pools the other hypotheses vote among: the same windows, the same order)
+    int found = search_.knn(y_.data(), k, 0, M.size(), idx_.data(), dst_.data());
+    if (found == 0) return;
     hyp_motion_[0] = vote(found);
-    if (H > 1) {
+    // explain the whole-body vote's motion part by part (cost: see explain())
+    int best = -1;
+    double best_cost = std::numeric_limits<double>::infinity();
+    BodyPartMask best_parts = 0;
+    int best_nearest = -1;
+    float best_d = 0;
+    {
+      double cost;
+      BodyPartMask parts;
+      if (explain(hyp_motion_[0], 0, cost, parts)) {
+        best = hyp_motion_[0];
+        best_cost = cost;
+        best_parts = parts;
+        best_nearest = expl_i_[0];
+        best_d = expl_d_[0];
+        std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
+      }
+    }
+    // The other hypotheses can only change the decision when another motion's cost, at least
+    // switch_margin (its margin) plus a non-negative sum, can fall below the whole-body motion's:
+    // when that one is explained (not DM) at a cost <= switch_margin, the full vote decides it
+    // too, and the hypotheses are skipped (exact, not an approximation).
+    // skipped (mc_skip_cost) when that motion leaves no part out at a cost <= mc_skip_cost
+    const bool skip = best >= 0 && (best_cost <= M.config.switch_margin || (best_parts == 0 && best_cost <= M.config.mc_skip_cost));
+    if (H > 1 && !skip) {
+      // each motion's P nearest windows (the same query: BruteForceSearch reuses its scores)
+      for (int c = 0; c < I; ++c)
+        pool_n_[static_cast<std::size_t>(c)] =
+            M.class_end[c] > M.class_begin[c]
+                ? search_.knn(y_.data(), P, M.class_begin[c], M.class_end[c], pool_i_.data() + c * P, pool_d_.data() + c * P)
+                : 0;
       // per-part distances over the search features to each motion's vote_pool nearest windows
       const int V = M.config.vote_pool;
       int slots = 0;
@@ -652,12 +705,12 @@ class Recogniser {
           slot_i_[static_cast<std::size_t>(slots)] = i;
           const float* col = M.Zv.col(i).data();
           float* pd = slot_pd_.data() + slots * kBodyPartCount;
+          float* e2 = sq_.data();
+          const float* zv = zv_.data();
+          for (int r = 0; r < D; ++r) e2[r] = (zv[r] - col[r]) * (zv[r] - col[r]);  // vectorised
           for (int p = 0; p < kBodyPartCount; ++p) {
             float t = 0;
-            for (int r = M.zv_begin[static_cast<std::size_t>(p)]; r < M.zv_begin[static_cast<std::size_t>(p) + 1]; ++r) {
-              const float e = zv_[static_cast<std::size_t>(r)] - col[r];
-              t += e * e;
-            }
+            for (int r = M.zv_begin[static_cast<std::size_t>(p)]; r < M.zv_begin[static_cast<std::size_t>(p) + 1]; ++r) t += e2[r];
             pd[p] = t;
           }
         }
@@ -672,47 +725,28 @@ class Recogniser {
         }
         hyp_motion_[static_cast<std::size_t>(h)] = f > 0 ? vote(f) : hyp_motion_[0];
       }
-    }
-    // at most two motions are explained: the whole-body vote's and the other motion proposed by
-    // the most hypotheses (ties: the first in the table)
-    int other = -1, other_votes = 0;
-    for (int h = 1; h < H; ++h) {
-      const int m = hyp_motion_[static_cast<std::size_t>(h)];
-      if (m == hyp_motion_[0] || m == other) continue;
-      int c = 0;
-      for (int g = h; g < H; ++g) c += hyp_motion_[static_cast<std::size_t>(g)] == m;
-      if (c > other_votes) { other = m; other_votes = c; }
-    }
-    hyp_motion_[1 % H] = other >= 0 ? other : hyp_motion_[0];
-    const int explained = std::min(H, 2);
-    // explain each proposed motion part by part: cost = sum over the parts of d_p / threshold_p,
-    // a part beyond its threshold costing part_penalty instead (it is the performer's); the
-    // lowest cost wins (ties: table order)
-    int best = -1;
-    double best_cost = std::numeric_limits<double>::infinity();
-    BodyPartMask best_parts = 0;
-    for (int h = 0; h < explained; ++h) {
-      const int m = hyp_motion_[static_cast<std::size_t>(h)];
-      bool seen = false;
-      for (int g = 0; g < h; ++g) seen = seen || hyp_motion_[static_cast<std::size_t>(g)] == m;
-      if (seen) continue;
-      if (pool_n_[static_cast<std::size_t>(m)] == 0) continue;
-      int* cand = expl_i_.data() + h * M.pool_size();
-      const int kc = search_.knn(y_.data(), M.pool_size(), M.class_begin[m], M.class_end[m], cand, expl_d_.data());
-      if (kc == 0) continue;
-      BodyPartMask parts = 0;
-      int dm_count = 0;
-      classify_parts(m, cand, kc, parts, dm_count);
-      if (dm_count >= M.config.dm_out_parts) continue;
-      double cost = 0;
-      for (int p = 0; p < kBodyPartCount; ++p)
-        cost += (parts & (1u << p)) ? M.config.part_penalty : part_distance_[p] / std::max(1e-30, M.threshold(m, p));
-      if (h > 0 && best >= 0) cost += M.config.switch_margin;  // the whole-body vote's motion is the prior
-      if (cost < best_cost) {
-        best = m;
-        best_cost = cost;
-        best_parts = parts;
-        std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
+      // the other motion proposed by the most hypotheses (ties: the first in the table)
+      int other = -1, other_votes = 0;
+      for (int h = 1; h < H; ++h) {
+        const int m = hyp_motion_[static_cast<std::size_t>(h)];
+        if (m == hyp_motion_[0] || m == other) continue;
+        int c = 0;
+        for (int g = h; g < H; ++g) c += hyp_motion_[static_cast<std::size_t>(g)] == m;
+        if (c > other_votes) { other = m; other_votes = c; }
+      }
+      double cost;
+      BodyPartMask parts;
+      if (other >= 0 && pool_n_[static_cast<std::size_t>(other)] > 0 && explain(other, 1, cost, parts)) {
+        if (best >= 0) cost += M.config.switch_margin;  // the whole-body vote's motion is the prior
+        if (cost < best_cost) {
+          const int pc = M.pool_size();
+          best = other;
+          best_cost = cost;
+          best_parts = parts;
+          best_nearest = expl_i_[static_cast<std::size_t>(pc)];
+          best_d = expl_d_[static_cast<std::size_t>(pc)];
+          std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
+        }
       }
     }
     if (best < 0) {
@@ -726,13 +760,13 @@ class Recogniser {
     }
     std::copy(best_distance_, best_distance_ + kBodyPartCount, part_distance_);
     const int motion = best;
-    const int nearest = pool_i_[static_cast<std::size_t>(motion * P)];  // the motion's nearest window
+    const int nearest = best_nearest;  // the motion's nearest window
     out.motion = motion;
     out.db_clip = M.clip[nearest];  // database space (a library clip: PuppetRecogniser maps it)
     out.db_clip_time = M.time[nearest];
     out.clip = -1;
     out.clip_time = 0.0;
-    out.distance = std::sqrt(static_cast<double>(pool_d_[static_cast<std::size_t>(motion * P)]));
+    out.distance = std::sqrt(static_cast<double>(best_d));
     BodyPartMask out_parts = best_parts & M.config.hc_parts;
     JointMask gu = 0;
     for (int p = 0; p < kBodyPartCount; ++p)
@@ -784,6 +818,27 @@ class Recogniser {
         motion = c;
     return motion;
   }
+  /// Explains `motion` part by part (the window's part distances to its pool_size() nearest
+  /// windows, candidates in slot `slot` of expl_i_ / expl_d_): false when it has no windows or
+  /// dm_out_parts parts beyond their DM thresholds; else `parts` beyond their HC thresholds and
+  /// cost = sum over the six parts of d_p / threshold_p, a part beyond its threshold costing
+  /// part_penalty instead (it is the performer's).
+  bool explain(int motion, int slot, double& cost, BodyPartMask& parts) {
+    const RecogniserModel& M = *model_;
+    const int pc = M.pool_size();
+    int* cand = expl_i_.data() + slot * pc;
+    float* cd = expl_d_.data() + slot * pc;
+    if (M.class_end[motion] <= M.class_begin[motion]) return false;
+    const int kc = search_.knn(y_.data(), pc, M.class_begin[motion], M.class_end[motion], cand, cd);
+    if (kc == 0) return false;
+    int dm_count = 0;
+    classify_parts(motion, cand, kc, parts, dm_count);
+    if (dm_count >= M.config.dm_out_parts) return false;
+    cost = 0;
+    for (int p = 0; p < kBodyPartCount; ++p)
+      cost += (parts & (1u << p)) ? M.config.part_penalty : part_distance_[p] / std::max(1e-30, M.threshold(motion, p));
+    return true;
+  }
   /// Per-part distances of the window to the candidates cand[0..kc) of `motion` (ascending
   /// whole-window distance) into part_distance_, and the parts beyond its HC / DM thresholds.
   void classify_parts(int motion, const int* cand, int kc, BodyPartMask& out_parts, int& out_count) {
@@ -815,7 +870,7 @@ class Recogniser {
   std::vector<float> dst_;
   std::vector<double> scratch_;   // part_distances_to
   std::vector<int> pool_i_, pool_n_, slot_i_, hyp_motion_;  // per motion pools, vote slots, proposed motions
-  std::vector<float> pool_d_, slot_pd_, zv_;
+  std::vector<float> pool_d_, slot_pd_, zv_, sq_;
   std::vector<int> expl_i_;       // the explained motions' part-rule candidates
   std::vector<float> expl_d_;
   std::vector<double> rawp_;      // part features (part_subwindows > 1)
