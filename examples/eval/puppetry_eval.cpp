@@ -43,7 +43,7 @@ const char* kUsage =
     "  default recogniser levers: --k N --pca N --root-weight W --parts P --balance B --percentile Q\n"
     "    --slack S --dm-parts N --part-candidates N --per-dim-scale --calibrate subject|clip|window\n"
     "    part rule: --part-subwindows N [5] --part-pool N [32] (--percentile [0.75]);\n"
-    "    vote: --hypotheses default|none [default: the part-hypothesis table] --vote-pool N [16] --part-penalty B [1] --switch-margin X [0.5] --mc-skip-cost X [6]\n"
+    "    vote: --hypotheses default|none [default: the part-hypothesis table] --vote-pool N [16] --part-penalty B [1] --switch-margin X [0.5] --mc-skip-cost X [1]\n"
     "      --hypothesis-table M,M,... (part masks, bit 0 head .. 5 right leg; first 0)\n"
     "    --whole-window-parts: the first release's rule (1, 0, 0.90), as on the performer path\n"
     "  --stream             stream every clip through Recogniser::push + IntentionFilter (subject held out)\n"

@@ -25,7 +25,7 @@ const char* kUsage =
     "  --slack S              per-part threshold factor [1]\n"
     "  --off S                hysteresis: seconds back within threshold before the clip drives a part [0.6]\n"
     "  --on S                 hysteresis: seconds out of threshold before the performer drives a part [0.3]\n"
-    "  --window-ms MS --k N --dm-parts N --pca N --balance B   recogniser levers\n"
+    "  --window-ms MS --k N --mc-skip-cost X --dm-parts N --pca N --balance B   recogniser levers\n"
     "  --root-weight W --vspeed-weight W --speed-weight W      feature block weights\n"
     "  --part-subwindows N --part-pool N --part-percentile Q   the part rule (RecogniserConfig)\n"
     "  --travel-weight W      root travel block weight [32: performer_recogniser_config()]; 0 = off (RecogniserConfig{})\n"
@@ -58,6 +58,7 @@ void print(const performer::KinectScores& s) {
   row("UTKinect walks -> MC walk", s.walk_walk, ">= 80 %");
   row("UTKinect standing -> MC idle", s.stand_idle, ">= 90 %");
   row("arm waves (active) -> waving arm(s) HC/DM", s.wave_arm, ">= 80 %");
+  row("standing arm waves, after 1.2 s -> legs idle", s.wave_legs_idle, ">= 90 %");
   row("standing -> DM or HC", s.stand_dmhc, "< 10 %");
   row("walking -> DM or HC", s.walk_dmhc, "< 10 %");
   row("jogging -> DM or HC", s.jog_dmhc, "< 10 %");
@@ -122,6 +123,7 @@ int main(int argc, char** argv) {
       else if (o == "--on") opt.hysteresis.on = num(o, val());
       else if (o == "--window-ms") opt.config.window_ms = num(o, val());
       else if (o == "--k") opt.config.k = static_cast<int>(num(o, val()));
+      else if (o == "--mc-skip-cost") opt.config.mc_skip_cost = num(o, val());
       else if (o == "--pca") opt.config.pca_dims = static_cast<int>(num(o, val()));
       else if (o == "--root-weight") opt.config.root_weight = num(o, val());
       else if (o == "--vspeed-weight") opt.config.vspeed_weight = num(o, val());

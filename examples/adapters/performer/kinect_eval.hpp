@@ -64,6 +64,9 @@ struct KinectScores {
   Count jog_dmhc[2], walk_dmhc[2], stand_dmhc[2];
   Count other_dmhc[2];  ///< other:... rows that are not waves (bend, kick, clap, sit, ...): DM or HC
   Count jog_all_run[2];  ///< every jogging window, active or not
+  /// Standing arm waves (UTKinect waveHands, MSR high / horizontal arm wave), every window ending
+  /// 1.2 s or more after the row's first frame: the legs idle (DM, or the motion idle) (issue 12).
+  Count wave_legs_idle[2];
   /// other_dmhc per action of the MIMICRY row (bend, forward_kick, sitDown, ...), and the waves'
   /// DM-or-HC share (any part, for comparison with the other actions) per wave action.
   std::map<std::string, std::array<Count, 2>> other_by_action;
@@ -84,7 +87,7 @@ struct KinectScores {
     for (int f = 0; f < 2; ++f) {
       jog_run[f] += o.jog_run[f]; walk_walk[f] += o.walk_walk[f]; stand_idle[f] += o.stand_idle[f]; wave_arm[f] += o.wave_arm[f];
       jog_dmhc[f] += o.jog_dmhc[f]; walk_dmhc[f] += o.walk_dmhc[f]; stand_dmhc[f] += o.stand_dmhc[f];
-      other_dmhc[f] += o.other_dmhc[f]; jog_all_run[f] += o.jog_all_run[f];
+      other_dmhc[f] += o.other_dmhc[f]; jog_all_run[f] += o.jog_all_run[f]; wave_legs_idle[f] += o.wave_legs_idle[f];
     }
     for (const auto& [a, c] : o.other_by_action)
       for (int f = 0; f < 2; ++f) other_by_action[a][static_cast<std::size_t>(f)] += c[static_cast<std::size_t>(f)];
@@ -197,6 +200,7 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
       // waving arms and activity per row
       std::map<int, BodyPartMask> wave_arms;
       std::map<int, double> row_activity;
+      std::map<int, int> row_first;
       for (std::size_t i = 0; i < set.rows.size(); ++i) {
         if (set.rows[i].file != r.file) continue;
         int a = -1, b = -1;
@@ -208,6 +212,7 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
         if (l >= 0.5 * std::max(l, rr)) m |= 1u << kBodyLeftArm;
         if (rr >= 0.5 * std::max(l, rr)) m |= 1u << kBodyRightArm;
         wave_arms[static_cast<int>(i)] = m;
+        row_first[static_cast<int>(i)] = a;
         const bool jog = set.rows[i].cls.rfind("run", 0) == 0;
         row_activity[static_cast<int>(i)] = jog ? 0.5 * (relative_speed(p, kLeftKnee, a, b) + relative_speed(p, kRightKnee, a, b))
                                                 : std::max(l, rr);
@@ -261,6 +266,8 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
             sc.walk_walk[f].add(it.mode == Mode::MC && walk);
             sc.walk_dmhc[f].add(dmhc);
           } else if (is_wave(c)) {
+            if (c != "other:two_hand_wave" && (k - row_first[row0]) >= 1.2 * set.rate - 1e-9)
+              sc.wave_legs_idle[f].add(it.mode == Mode::DM || it.motion == idle_m);
             if (!active) continue;
             const BodyPartMask arms = wave_arms[row0];
             sc.wave_arm[f].add(it.mode == Mode::DM || (it.mode == Mode::HC && (it.user_parts & arms) == arms));

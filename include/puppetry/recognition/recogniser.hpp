@@ -97,10 +97,10 @@ struct RecogniserConfig {
   /// Speed (issue 12 item 4): the other hypotheses are not voted when the whole-body vote's
   /// motion explains the window with no part out at a cost <= this (they are always skipped at a
   /// cost <= switch_margin, where they cannot change the decision). 0 = the full vote wherever
-  /// it can matter; 6 (the default; an MC cost is at most 6 parts x 1) = skip on every MC window:
-  /// measured on CMU segment-LOO, subject-LOO and --hybrid 60, the same figures as 0
-  /// (docs/recognition.md).
-  double mc_skip_cost = 6.0;
+  /// it can matter; 6 (an MC cost is at most 6 parts x 1) = skip on every MC window. 1, the
+  /// default: the same figures as 0 on CMU segment-LOO, subject-LOO, --hybrid 60 and the Kinect
+  /// LOSO with examples (6 costs the Kinect jogging 0.6 points; docs/recognition.md).
+  double mc_skip_cost = 1.0;
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
   /// both arms with the head.
@@ -283,11 +283,13 @@ struct BruteForceSearch {
   Eigen::VectorXf last_q;  ///< the query whose distances `dist` holds over [lo, hi)
   Eigen::VectorXf score;   ///< squared distances of the columns scanned
   Eigen::MatrixXf Yt;      ///< the model's Y transposed (n x dims, column-major)
+  std::vector<float> bmin, bsel;  ///< per block of scores: its minimum (and a copy to select in)
   int lo = 0, hi = 0;
 
   BruteForceSearch() = default;
   explicit BruteForceSearch(const RecogniserModel& model)
-      : m(&model), dist(model.size()), last_q(Eigen::VectorXf::Zero(model.Y.rows())), score(model.size()), Yt(model.Y.transpose()) {}
+      : m(&model), dist(model.size()), last_q(Eigen::VectorXf::Zero(model.Y.rows())), score(model.size()), Yt(model.Y.transpose()),
+        bmin(static_cast<std::size_t>(model.size() / 4 + 1)), bsel(bmin.size()) {}
 
   static const char* name() { return "brute"; }
 
@@ -315,16 +317,38 @@ struct BruteForceSearch {
         v2[i] = v < 0 ? 0.0f : v;
       }
     }
+    // Block pruning (exact): the k-th smallest of the blocks' minima bounds the k-th smallest
+    // score from above (those k minima are k scores), so only blocks whose minimum is within it
+    // are scanned, and only their scores within it; the scan keeps the column order, so the
+    // result (and its ties) is that of a scan of every column.
+    const int bs = std::max(4, std::min(64, n / (4 * k)));
+    const int nb = (n + bs - 1) / bs;
+    float bound = std::numeric_limits<float>::infinity();
+    if (nb >= k && nb <= static_cast<int>(bmin.size())) {
+      for (int b = 0; b < nb; ++b) {
+        const int e = std::min(n, (b + 1) * bs);
+        float mn = v2[b * bs];
+        for (int i = b * bs + 1; i < e; ++i) mn = v2[i] < mn ? v2[i] : mn;
+        bmin[b] = mn;
+        bsel[b] = mn;
+      }
+      std::nth_element(bsel.data(), bsel.data() + (k - 1), bsel.data() + nb);
+      bound = bsel[k - 1];
+    }
     int found = 0;
     float worst = std::numeric_limits<float>::infinity();  // d[k - 1] once k are held
-    for (int i = 0; i < n; ++i) {
-      const float v = v2[i];
-      if (!(v < worst)) continue;
-      int p = found < k ? found++ : k - 1;
-      while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
-      d[p] = v;
-      idx[p] = begin + i;
-      if (found == k) worst = d[k - 1];
+    for (int b = 0; b < nb; ++b) {
+      if (bound < std::numeric_limits<float>::infinity() && bmin[b] > bound) continue;
+      const int e = std::min(n, (b + 1) * bs);
+      for (int i = b * bs; i < e; ++i) {
+        const float v = v2[i];
+        if (!(v < worst) || v > bound) continue;
+        int p = found < k ? found++ : k - 1;
+        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
+        d[p] = v;
+        idx[p] = begin + i;
+        if (found == k) worst = d[k - 1];
+      }
     }
     return found;
   }
