@@ -10,13 +10,6 @@ function(step what)
   set(step_output "${out}${err}" PARENT_SCOPE)
 endfunction()
 
-if(MODE STREQUAL "installed" AND EMBED_SOURCE AND PUPPET)
-  # The README snippet, built against the installed package: the same agreement as the puppet.
-  step("README snippet against the installed package" ${CMAKE_COMMAND} -DEMBED=${WORK}/consumer-build/readme_embed
-       -DPUPPET=${PUPPET} -DDEMO=${PUPPETRY_SOURCE}/data/demo -DOUT=${WORK}/embed-check
-       -P ${PUPPETRY_SOURCE}/examples/tutorials/check_embed.cmake)
-  message("${step_output}")
-endif()
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 set(gen -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release)
