@@ -10,6 +10,8 @@ add_executable(puppetry-bench
   bench_asf.cpp
   bench_recogniser.cpp)
 target_link_libraries(puppetry-bench PRIVATE puppetry::puppetry benchmark::benchmark)
+# One unity translation unit (as the test executables): the library's inline code compiled once.
+set_target_properties(puppetry-bench PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 if(TARGET puppetry::flann)
   target_link_libraries(puppetry-bench PRIVATE puppetry::flann)
   target_compile_definitions(puppetry-bench PRIVATE PUPPETRY_BENCH_HAVE_FLANN=1)

@@ -74,7 +74,7 @@ void BM_Library(benchmark::State& state) {
 #define PUPPETRY_BENCH_LIBRARY_SEARCHES 1
 #endif
 
-const bool registered = [] {
+const bool search_benchmarks_registered = [] {
   pb::register_sweep("BM_BaselineSearch", pb::Sweep::Joints, BM_Baseline<pb::Sweep::Joints>);
   pb::register_sweep("BM_BaselineSearch_Motions", pb::Sweep::Motions, BM_Baseline<pb::Sweep::Motions>);
 #if PUPPETRY_BENCH_LIBRARY_SEARCHES

@@ -168,7 +168,7 @@ void BM_UpdateScripted(benchmark::State& state) {
   run_update(state, *u, ScriptedRecogniser(steps));
 }
 
-const bool registered = [] {
+const bool update_benchmarks_registered = [] {
   benchmark::RegisterBenchmark("BM_Update/paper_mask", BM_UpdatePaper<MaskSearch<float>>)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_Update/paper_exhaustive", BM_UpdatePaper<ExhaustiveSearch<float>>)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_Update/default_knn", BM_UpdateDefault)->Unit(benchmark::kMicrosecond);
