@@ -118,15 +118,7 @@ int main(int argc, char** argv) {
       else if (o == "--no-performer-thresholds") opt.performer_thresholds = false;
       else if (o == "--no-hysteresis") opt.hysteresis.enabled = false;
       else if (o == "--tracker-model") opt.tracker_model = true;
-      else if (o == "--tracker-space") {
-        const TrackerSpaceOptions ts;
-        opt.examples = false;
-        opt.tracker_model = true;
-        opt.tracker = ts.model;
-        opt.tracker_copies = ts.copies;
-        opt.threshold_percentile = ts.percentile;
-        opt.threshold_slack = ts.slack;
-      }
+      else if (o == "--tracker-space") opt.use_tracker_space();
       else if (o == "--no-tracker-joints") opt.tracker_joints = false;
       else if (o == "--shipped-standing") opt.tracker_standing = kinect_v1_standing();
       else if (o == "--tracker-copies") opt.tracker_copies.copies = static_cast<int>(num(o, val()));

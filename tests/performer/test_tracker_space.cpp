@@ -117,15 +117,9 @@ TEST_CASE("Kinect, clip database only: trained in tracker space, real walks walk
   PUPPETRY_REQUIRE_DATA(dir, "Kinect recordings");
   const auto cmu_dir = puppetry_test::cmu_dir();
   PUPPETRY_REQUIRE_DATA(cmu_dir, "CMU clips");
-  const TrackerSpaceOptions ts;
   performer::KinectEvalOptions opt;
   opt.progress = false;
-  opt.examples = false;
-  opt.tracker_model = true;
-  opt.tracker = ts.model;
-  opt.tracker_copies = ts.copies;
-  opt.threshold_percentile = ts.percentile;
-  opt.threshold_slack = ts.slack;
+  opt.use_tracker_space();
   const auto db = performer::load_cmu((cmu_dir / "INDEX.tsv").string(), opt.config);
   const auto set = performer::load_mimicry((dir / "MIMICRY.tsv").string());
   const auto r = performer::evaluate_kinect(db, set, opt);

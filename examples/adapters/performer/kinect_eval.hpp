@@ -51,6 +51,17 @@ struct KinectEvalOptions {
   StabiliserOptions stabiliser;
   std::vector<std::string> only_subjects;  ///< hold out only these (tests); empty = all
   bool progress = true;
+
+  /// What build_puppet does for tracker input without examples (PuppetConfig::tracker_space):
+  /// no examples, clips through the tracker model, thresholds at its percentile and slack.
+  void use_tracker_space(const TrackerSpaceOptions& ts = {}) {
+    examples = false;
+    tracker_model = true;
+    tracker = ts.model;
+    tracker_copies = ts.copies;
+    threshold_percentile = ts.percentile;
+    threshold_slack = ts.slack;
+  }
 };
 
 /// Counts of one category of windows.
