@@ -57,10 +57,12 @@ if(PUPPETRY_TSAN)
 endif()
 
 # --- the optional compiled unit: puppetry::compiled --------------------------------------------
-# A static library from src/*.cpp (globbed: src/instantiate.cpp instantiates the default types,
-# the facade sources join it). Linking it defines PUPPETRY_COMPILED, which turns on the matching
-# `extern template` declarations (include/puppetry/detail/compiled.hpp), so the linking TU does
-# not instantiate those types again. The test executables link it (tests/CMakeLists.txt).
+# A static library from src/*.cpp (globbed): one TU per definitions block of the headers
+# (detail/header_only.hpp: the facade, the controller core, the offline builders, the model
+# reader/writer) and src/recognisers.cpp, the default recognisers instantiated once. The TUs
+# build in parallel. Linking it defines PUPPETRY_COMPILED: the headers then only declare those
+# functions, and the matching `extern template` declarations (include/puppetry/detail/compiled.hpp)
+# are on. The tests, examples and benchmarks link it (puppetry_use_compiled).
 if(PUPPETRY_BUILD_COMPILED)
   file(GLOB PUPPETRY_COMPILED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
   list(SORT PUPPETRY_COMPILED_SOURCES)
@@ -87,6 +89,15 @@ if(PUPPETRY_IS_TOP_LEVEL)
     get_filename_component(PUPPETRY_DEFAULT_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" ABSOLUTE)
   endif()
 endif()
+
+# Example programs, tools and benchmarks link puppetry::compiled when it is built (the tests do,
+# tests/CMakeLists.txt): they then see the offline builders' and the controller core's
+# declarations only and do not compile them again (detail/header_only.hpp, docs/building.md).
+function(puppetry_use_compiled target)
+  if(TARGET puppetry::compiled)
+    target_link_libraries(${target} PRIVATE puppetry::compiled)
+  endif()
+endfunction()
 
 # Every directory below the calling directory with a CMakeLists.txt is a component.
 macro(puppetry_add_component_dirs)

@@ -6,7 +6,9 @@
 #       as a program linking puppetry::compiled sees it: PUPPETRY_COMPILED defined, so the facade
 #       header only declares (detail/header_only.hpp) — target <= 3 s;
 #       and the same TU header-only (without the compiled unit: the facade defined inline);
-#   (b) the compiled unit itself (every src/*.cpp, i.e. puppetry::compiled) — target <= 15 s.
+#   (b) the compiled unit itself: each src/*.cpp of puppetry::compiled (one TU per definitions
+#       block, detail/header_only.hpp) — target <= 15 s each; their CPU sum; and
+#   (c) the whole unit built as a build does, its TUs $(nproc) at a time: wall time.
 # Prints wall and CPU (user+sys) seconds and the load average before and after: on a shared
 # machine the CPU time is the comparable figure. Usage: scripts/compile-times.sh [build-dir] [tu.cpp]
 set -euo pipefail
@@ -40,4 +42,8 @@ for src in "$ROOT"/src/*.cpp; do
   total=$(echo "$total + $LAST_CPU" | bc)
 done
 echo "(b) compiled unit, all src/*.cpp: cpu $total s"
+t0=$(date +%s.%N)
+ls "$ROOT"/src/*.cpp | xargs -P "$(nproc)" -I{} sh -c '"$0" "$@" -c {} -o "'"$OUT"'/$(basename {}).p.o"' "$CXX" "${FLAGS[@]}"
+t1=$(date +%s.%N)
+printf '(c) compiled unit, src/*.cpp %d at a time: wall %.1f s\n' "$(nproc)" "$(echo "$t1 - $t0" | bc)"
 echo "load average after:  $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -10,6 +10,7 @@ add_executable(puppetry-bench
   bench_asf.cpp
   bench_recogniser.cpp)
 target_link_libraries(puppetry-bench PRIVATE puppetry::puppetry benchmark::benchmark)
+puppetry_use_compiled(puppetry-bench)
 # One unity translation unit (as the test executables): the library's inline code compiled once.
 set_target_properties(puppetry-bench PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 if(TARGET puppetry::flann)

@@ -3,6 +3,7 @@
 # engine-style rigs as .glb (--rigs DIR).
 if(TARGET puppetry::json)
   add_executable(puppetry-author author.cpp)
+  puppetry_use_compiled(puppetry-author)
   target_link_libraries(puppetry-author PRIVATE puppetry::json)
   if(TARGET puppetry::gltf)
     target_link_libraries(puppetry-author PRIVATE puppetry::gltf)

@@ -1,6 +1,7 @@
 # puppetry-eval: the paper's Sect. 6.2.2 evaluation on real clips, and further protocols.
 if(TARGET puppetry::json)
   add_executable(puppetry-eval puppetry_eval.cpp)
+  puppetry_use_compiled(puppetry-eval)
   target_link_libraries(puppetry-eval PRIVATE puppetry::puppetry puppetry::json)
   if(TARGET puppetry::flann)
     target_link_libraries(puppetry-eval PRIVATE puppetry::flann)

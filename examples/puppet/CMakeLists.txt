@@ -3,6 +3,7 @@
 # examples/adapters/openni (PUPPETRY_HAVE_NITE2).
 if(TARGET puppetry::json)
   add_executable(puppetry-puppet puppet.cpp)
+  puppetry_use_compiled(puppetry-puppet)
   target_link_libraries(puppetry-puppet PRIVATE puppetry::puppetry puppetry::json)
   target_include_directories(puppetry-puppet PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PUPPETRY_SOURCE_DIR}/examples
                              ${PUPPETRY_SOURCE_DIR}/examples/viewer)

@@ -4,6 +4,7 @@
 # agreement of puppetry-puppet on the same demo material within 1 point (check_embed.cmake).
 if(TARGET puppetry::json)
   add_executable(puppetry-embed embed.cpp)
+  puppetry_use_compiled(puppetry-embed)
   target_link_libraries(puppetry-embed PRIVATE puppetry::puppetry puppetry::json)
   target_include_directories(puppetry-embed PRIVATE ${PUPPETRY_SOURCE_DIR}/examples)
   if(NOT MSVC)

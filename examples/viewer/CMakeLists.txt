@@ -2,6 +2,7 @@
 # shipped demo material through the ASF/AMC and recording adapters (nlohmann-json).
 if(TARGET puppetry::json)
   add_executable(puppetry-demo-preview demo_preview.cpp)
+  puppetry_use_compiled(puppetry-demo-preview)
   target_link_libraries(puppetry-demo-preview PRIVATE puppetry::json)
   target_include_directories(puppetry-demo-preview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PUPPETRY_SOURCE_DIR}/examples)
   target_compile_definitions(puppetry-demo-preview PRIVATE PUPPETRY_SOURCE_DIR="${PUPPETRY_SOURCE_DIR}")

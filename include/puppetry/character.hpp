@@ -81,6 +81,6 @@ std::shared_ptr<const PuppetModel> load_puppet_model(const std::string& path);
 
 }  // namespace puppetry
 
-#if PUPPETRY_DEFINITIONS
+#if PUPPETRY_DEFINE(CHARACTER)
 #include <puppetry/detail/character_impl.hpp>
 #endif

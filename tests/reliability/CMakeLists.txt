@@ -8,6 +8,7 @@ endif()
 puppetry_add_test(NAME test_reliability SOURCES test_faults.cpp test_fuzz_regressions.cpp test_soak.cpp LIBS ${_rel_libs})
 
 add_executable(puppetry-soak soak_main.cpp)
+puppetry_use_compiled(puppetry-soak)
 target_link_libraries(puppetry-soak PRIVATE puppetry::puppetry)
 target_include_directories(puppetry-soak PRIVATE ${PUPPETRY_SOURCE_DIR}/examples)
 target_compile_definitions(puppetry-soak PRIVATE PUPPETRY_DEFAULT_DATA="${PUPPETRY_DEFAULT_DATA}")

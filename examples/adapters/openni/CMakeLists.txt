@@ -17,6 +17,7 @@ find_path(PUPPETRY_NITE2_INCLUDE_DIR NiTE.h HINTS ${NITE2_ROOT}/Include ${NITE2_
 find_library(PUPPETRY_NITE2_LIBRARY NiTE2 HINTS ${NITE2_ROOT}/Redist ${NITE2_ROOT}/lib)
 
 add_executable(puppetry-openni-check puppetry_openni_check.cpp)
+puppetry_use_compiled(puppetry-openni-check)
 target_include_directories(puppetry-openni-check PRIVATE ${PUPPETRY_SOURCE_DIR}/examples ${PUPPETRY_OPENNI2_INCLUDE_DIR})
 target_link_libraries(puppetry-openni-check PRIVATE puppetry::puppetry ${PUPPETRY_OPENNI2_LIBRARY})
 if(TARGET puppetry::json)

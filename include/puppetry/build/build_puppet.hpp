@@ -9,6 +9,37 @@
 #include <puppetry/build/puppet_model.hpp>
 #include <puppetry/build/puppet_sources.hpp>
 #include <puppetry/control/retarget.hpp>
+#include <puppetry/detail/header_only.hpp>
+#include <puppetry/recognition/performer_examples.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace puppetry {
+
+/// Tracker frames in the recogniser's runtime space: the Controller pushes the performer in
+/// calibrated character space (Retargeter::point), so examples go through a Retargeter of the
+/// character calibrated on `stance` (frames of that person standing). Offline.
+PreparedFrames performer_to_recogniser_space(const Skeleton& character, const RetargetOptions& options,
+                                             const std::vector<TrackerFrame>& stance, const std::vector<TrackerFrame>& frames,
+                                             const std::vector<std::uint8_t>& reset);
+
+/// Builds the character's model in one call (offline). The first clip's skeleton is the
+/// character; clips on another topology train the recogniser but are not played. Performer takes
+/// enter the training set in the recogniser's runtime space. The recogniser's window is the
+/// config's (RecogniserConfig::window_ms, or paper_window_ms). Motion names: the model's are
+/// config.motions; the library holds the same list in the same order (checked); the paper
+/// labels' motions are mapped onto the library by name.
+std::shared_ptr<const PuppetModel> build_puppet(const PuppetSources& src, const PuppetConfig& config);
+
+}  // namespace puppetry
+
+// The definitions (offline; compiled once in src/build_puppet.cpp when puppetry::compiled is linked).
+#if PUPPETRY_DEFINE(BUILD_PUPPET)
+#include <puppetry/build/puppet_model.hpp>
+#include <puppetry/build/puppet_sources.hpp>
+#include <puppetry/control/retarget.hpp>
 #include <puppetry/input/tracker_model.hpp>
 #include <puppetry/recognition/feature_window.hpp>
 #include <puppetry/recognition/heading_features.hpp>
@@ -25,10 +56,7 @@
 
 namespace puppetry {
 
-/// Tracker frames in the recogniser's runtime space: the Controller pushes the performer in
-/// calibrated character space (Retargeter::point), so examples go through a Retargeter of the
-/// character calibrated on `stance` (frames of that person standing). Offline.
-inline PreparedFrames performer_to_recogniser_space(const Skeleton& character, const RetargetOptions& options,
+PUPPETRY_FUNC PreparedFrames performer_to_recogniser_space(const Skeleton& character, const RetargetOptions& options,
                                                    const std::vector<TrackerFrame>& stance, const std::vector<TrackerFrame>& frames,
                                                    const std::vector<std::uint8_t>& reset) {
   Retargeter rt(character, cmu_retarget_rig(character), options);
@@ -88,13 +116,7 @@ inline std::vector<std::vector<FeatureWindow>> paper_windows(const MotionDatabas
 
 }  // namespace detail
 
-/// Builds the character's model in one call (offline). The first clip's skeleton is the
-/// character; clips on another topology train the recogniser but are not played. Performer takes
-/// enter the training set in the recogniser's runtime space. The recogniser's window is the
-/// config's (RecogniserConfig::window_ms, or paper_window_ms). Motion names: the model's are
-/// config.motions; the library holds the same list in the same order (checked); the paper
-/// labels' motions are mapped onto the library by name.
-inline std::shared_ptr<const PuppetModel> build_puppet(const PuppetSources& src, const PuppetConfig& config) {
+PUPPETRY_FUNC std::shared_ptr<const PuppetModel> build_puppet(const PuppetSources& src, const PuppetConfig& config) {
   const std::string what = src.name.empty() ? std::string("build_puppet") : src.name;
   if (config.motions.empty()) throw Error(what + ": PuppetConfig has no motions");
   for (std::size_t i = 0; i < config.motions.size(); ++i)
@@ -263,3 +285,4 @@ inline std::shared_ptr<const PuppetModel> build_puppet(const PuppetSources& src,
 }
 
 }  // namespace puppetry
+#endif  // PUPPETRY_DEFINE(BUILD_PUPPET)

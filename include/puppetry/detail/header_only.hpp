@@ -1,18 +1,24 @@
-// puppetry — header-only or compiled (fmt's FMT_HEADER_ONLY scheme, stated once): a function
-// declared in a header and defined under `#if PUPPETRY_DEFINITIONS` with PUPPETRY_FUNC is
+// puppetry — header-only or compiled (fmt's FMT_HEADER_ONLY scheme, stated once). A function
+// declared in a header and defined in a block `#if PUPPETRY_DEFINE(NAME) ... #endif` with
+// PUPPETRY_FUNC is
 //   - header-only (no puppetry::compiled): defined inline in every TU that includes the header;
 //   - compiled (a TU linking puppetry::compiled, PUPPETRY_COMPILED defined by CMake): only
-//     declared; its one definition is in the compiled unit (src/instantiate.cpp, which defines
-//     PUPPETRY_COMPILED_INSTANTIATING and sees the definitions as ordinary, non-inline ones).
+//     declared; its one definition is in the compiled unit: src/NAME.cpp defines
+//     PUPPETRY_COMPILED_INSTANTIATING and PUPPETRY_INSTANTIATE_NAME 1 before its includes, so it
+//     sees block NAME as ordinary, non-inline definitions and every other block as declarations
+//     (each block is compiled in exactly one src/*.cpp, the TUs build in parallel).
+// The blocks (one per offline builder or runtime core, named after its header): CHARACTER,
+// PUPPET_MODEL_IO, BUILD_PUPPET, CONTROLLER, TRAIN_RECOGNISER, PERFORMER_EXAMPLES, TRACKER_MODEL.
 #pragma once
 
-#if defined(PUPPETRY_COMPILED_INSTANTIATING)
-#define PUPPETRY_DEFINITIONS 1
-#define PUPPETRY_FUNC
-#elif defined(PUPPETRY_COMPILED)
-#define PUPPETRY_DEFINITIONS 0
+#if defined(PUPPETRY_COMPILED_INSTANTIATING) || defined(PUPPETRY_COMPILED)
+#define PUPPETRY_HEADER_ONLY 0
 #define PUPPETRY_FUNC
 #else
-#define PUPPETRY_DEFINITIONS 1
+#define PUPPETRY_HEADER_ONLY 1
 #define PUPPETRY_FUNC inline
 #endif
+
+// True where block NAME's definitions are compiled: always header-only, else only in the
+// src/*.cpp that instantiates NAME. (An undefined PUPPETRY_INSTANTIATE_NAME is 0 in #if.)
+#define PUPPETRY_DEFINE(NAME) (PUPPETRY_HEADER_ONLY || PUPPETRY_INSTANTIATE_##NAME)

@@ -197,7 +197,7 @@ void save_puppet_model(const PuppetModel& model, const std::string& path);
 /// field layout is an error that says to rebuild the model (build_puppet), never a misread.
 std::shared_ptr<const PuppetModel> load_puppet_model(const std::string& path);
 
-#if PUPPETRY_DEFINITIONS
+#if PUPPETRY_DEFINE(PUPPET_MODEL_IO)
 /// Writes `model` to `path` (binary, version kPuppetModelVersion). Throws naming the file.
 PUPPETRY_FUNC void save_puppet_model(const PuppetModel& model, const std::string& path) {
   model_io::Writer w;
@@ -251,6 +251,6 @@ PUPPETRY_FUNC std::shared_ptr<const PuppetModel> load_puppet_model(const std::st
   return m;
 }
 
-#endif  // PUPPETRY_DEFINITIONS
+#endif  // PUPPETRY_DEFINE(PUPPET_MODEL_IO)
 
 }  // namespace puppetry

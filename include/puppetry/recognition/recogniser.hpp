@@ -8,6 +8,7 @@
 #include <puppetry/core/body_parts.hpp>
 #include <puppetry/core/intention.hpp>
 #include <puppetry/core/tracker_frame.hpp>
+#include <puppetry/detail/header_only.hpp>
 #include <puppetry/recognition/feature_window.hpp>
 #include <puppetry/recognition/heading_features.hpp>
 #include <puppetry/recognition/motion_database.hpp>
@@ -370,8 +371,13 @@ inline double quantile(std::vector<double>& v, double q) {
 /// per-part thresholds (for each calibration window, the per-part distance to the nearest of its
 /// motion's `part_candidates` nearest windows from another subject / clip / window; threshold =
 /// `percentile` quantile x slack). Offline: allocates.
-inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& db, const std::vector<int>& train,
-                                        const RecogniserConfig& cfg) {
+RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& db, const std::vector<int>& train,
+                                 const RecogniserConfig& cfg);
+
+// Its definition (offline; compiled once in src/train_recogniser.cpp when puppetry::compiled is linked).
+#if PUPPETRY_DEFINE(TRAIN_RECOGNISER)
+PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& db, const std::vector<int>& train,
+                                               const RecogniserConfig& cfg) {
   cfg.validate();
   if (db.features.parts != cfg.parts)
     throw Error("train_recogniser: database features have " + std::to_string(db.features.parts) +
@@ -568,6 +574,7 @@ inline RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& d
   }
   return M;
 }
+#endif  // PUPPETRY_DEFINE(TRAIN_RECOGNISER)
 
 /// The default recogniser (runtime). Push TrackerFrames (the 15 TrackerJoints, already
 /// retargeted / normalised), get an Intention. Allocation-free per frame after construction.
