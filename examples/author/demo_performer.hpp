@@ -12,7 +12,9 @@
 
 #include <adapters/recording/recording.hpp>
 
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace puppetry {
@@ -310,12 +312,40 @@ inline std::string recording_text(const std::vector<TrackerFrame>& frames, doubl
   return s;
 }
 
-/// Ground truth of the performer script as TSV: t0, t1, mode, motion, user_parts, note.
+/// The part of a jump segment the body actually jumps, as [a, b) in the segment's local seconds:
+/// from the first frame the root moves 1 cm from its standing height (the crouch) to the end of the
+/// recovery, at the performer's rate -- the rule segments_of (demo_material.hpp) labels the jump
+/// clips of the database with; the standing frames before and after are idle there, and here.
+inline std::pair<double, double> jump_extent(const PerformerSegment& seg) {
+  const Body& body = demo_performer_body();
+  const int n = static_cast<int>(std::floor((seg.t1 - seg.t0) * kPerformerRate + 1e-9));
+  std::vector<double> y(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) y[static_cast<std::size_t>(k)] = solve(body, seg.spec(k / kPerformerRate)).root_pos.y();
+  int a = 0, b = n - 1;
+  while (a < n - 1 && std::abs(y[static_cast<std::size_t>(a)] - y[0]) < 0.01) ++a;
+  while (b > a && std::abs(y[static_cast<std::size_t>(b)] - y[0]) < 0.01) --b;
+  return {a / kPerformerRate, (b + 1) / kPerformerRate};
+}
+
+/// Ground truth of the performer script as TSV: t0, t1, mode, motion, user_parts, note. A jump
+/// segment is written as three rows, MC idle while the performer still stands, the jump, MC idle
+/// once recovered (jump_extent), as the database's jump clips are labelled.
 inline std::string performer_truth_text(const std::vector<PerformerSegment>& script) {
   std::string s = "t0\tt1\tmode\tmotion\tuser_parts\tnote\n";
-  for (const auto& seg : script)
-    s += fmt(seg.t0, 3) + "\t" + fmt(seg.t1, 3) + "\t" + seg.mode + "\t" + seg.motion + "\t" + seg.user_parts + "\t" +
-         seg.note + "\n";
+  auto row = [&s](double t0, double t1, const std::string& mode, const std::string& motion, const std::string& parts,
+                  const std::string& note) {
+    s += fmt(t0, 3) + "\t" + fmt(t1, 3) + "\t" + mode + "\t" + motion + "\t" + parts + "\t" + note + "\n";
+  };
+  for (const auto& seg : script) {
+    if (seg.motion.rfind("jump", 0) != 0) {
+      row(seg.t0, seg.t1, seg.mode, seg.motion, seg.user_parts, seg.note);
+      continue;
+    }
+    const auto [a, b] = jump_extent(seg);
+    row(seg.t0, seg.t0 + a, "MC", "idle", "-", "standing, before the jump");
+    row(seg.t0 + a, seg.t0 + b, seg.mode, seg.motion, seg.user_parts, seg.note + " (crouch to recovery)");
+    row(seg.t0 + b, seg.t1, "MC", "idle", "-", "standing, after the jump");
+  }
   return s;
 }
 

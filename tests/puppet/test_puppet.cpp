@@ -500,25 +500,27 @@ TEST_CASE("lag of the decided changes on the demo, and at most one change per 3 
   const fs::path demo = fs::path(PUPPETRY_SOURCE_DIR) / "data" / "demo";
   const DemoLatency d = demo_latency(demo / "INDEX.tsv", fresh_dir("latency-demo"));
   REQUIRE(d.reached >= d.changes - 1);
-  // measured 0.47 s (issue 12 target 0.5 s; 0.63 s before the motion-first / dwell 0.2 s rules,
-  // the raw recogniser alone 0.50 s): docs/latency.md
+  // measured 0.40 s (issue 12 target 0.5 s; 0.63 s before the motion-first / dwell 0.2 s rules,
+  // the raw recogniser alone 0.43 s): docs/latency.md
   CHECK(d.median <= 0.5);
-  CHECK(d.steady_changes <= d.steady_seconds / 3.0);  // measured 2 in 32.5 s
-  CHECK(d.agreement >= 0.85);                         // measured 86.5 %
+  CHECK(d.steady_changes <= d.steady_seconds / 3.0);  // measured 1 in 31 s
+  CHECK(d.agreement >= 0.85);                         // measured 87.8 %
   CHECK(d.walk_wave >= 0.8);                          // measured 95.7 %
-  // measured 48.9 %: the issue's 75 % is not reached (the performer stands for 0.9 s of the
-  // 3 s row, docs/latency.md "The jump segment"); this floor is under that target
-  CHECK(d.jump >= 0.45);
+  // the jump row as the performer jumps (crouch to recovery, labelled as the database's jump
+  // clips are, docs/latency.md "The jump segment"): measured 81.2 % (48.9 % on the old 3 s row)
+  CHECK(d.jump >= 0.75);
 }
 
 TEST_CASE("lag of the decided changes on the demo with the CMU database", "[puppet][latency][cmu]") {
   const fs::path cmu = puppetry_test::cmu_dir();
   PUPPETRY_REQUIRE_DATA(cmu, "CMU clips");
   const DemoLatency d = demo_latency(cmu / "INDEX.tsv", fresh_dir("latency-demo-cmu"));
-  REQUIRE(d.reached >= d.changes - 1);  // the jump row is called jump_high (docs/latency.md)
+  REQUIRE(d.reached >= d.changes - 1);
   CHECK(d.median <= 0.5);                              // measured 0.43 s (0.58 s before)
-  CHECK(d.steady_changes <= d.steady_seconds / 3.0);  // measured 3 in 32.5 s
-  // measured 83.9 %: under the issue's 85 % (the jump row is jump_high in the raw output)
-  CHECK(d.agreement >= 0.83);
-  CHECK(d.walk_wave >= 0.8);  // measured 99.5 %
+  CHECK(d.steady_changes <= d.steady_seconds / 3.0);  // measured 0 in 31 s
+  CHECK(d.agreement >= 0.85);                         // measured 86.8 % (83.9 % on the old jump labels)
+  CHECK(d.walk_wave >= 0.8);                          // measured 99.5 %
+  // measured 41.7 %: under the issue's 75 % -- the raw output alternates jump_low / jump_high
+  // through the jump (23 / 14 frames of the row), docs/latency.md; either jump: 75 % of the row
+  CHECK(d.jump >= 0.4);
 }
