@@ -311,6 +311,33 @@ TEST_CASE("the performer recording visits idle, walking, HC waving, jogging, a j
     feet = std::max(feet, std::min(f.position[kLeftFoot].y(), f.position[kRightFoot].y()));
   });
   CHECK(feet > 0.2);  // both ankles well above their standing height (~0.07 m)
+  // A jump row is labelled as the performer jumps (puppetry-author jump_extent, the database
+  // clips' rule), idle around it: the torso has started its crouch within the row's first 0.2 s
+  // and is back at its standing height in the idle row after it.
+  int jump_rows = 0;
+  for (std::size_t i = 1; i + 1 < truth.size(); ++i) {
+    if (truth[i].motion.rfind("jump", 0) != 0) continue;
+    ++jump_rows;
+    CHECK(truth[i - 1].motion == "idle");
+    CHECK(truth[i + 1].motion == "idle");
+    double standing = 0, n = 0, dip = 0, after = 0;
+    for (const auto& f : r.frames) {
+      const double y = f.position[kTorso].y(), t = f.time;
+      if (t >= truth[i].t0 - 0.3 && t < truth[i].t0) standing += y, ++n;
+    }
+    REQUIRE(n > 0);
+    standing /= n;
+    for (const auto& f : r.frames) {
+      const double y = f.position[kTorso].y(), t = f.time;
+      if (t >= truth[i].t0 && t < truth[i].t0 + 0.2) dip = std::max(dip, standing - y);
+      if (t >= truth[i + 1].t0 + 0.1 && t < std::min(truth[i + 1].t1, truth[i + 1].t0 + 0.5))
+        after = std::max(after, std::abs(y - standing));
+    }
+    WARN("jump row " << truth[i].t0 << "-" << truth[i].t1 << ": dip in its first 0.2 s " << dip << " m, off standing after " << after << " m");
+    CHECK(dip > 0.02);    // measured 0.10 m (0.003 m on the old 3 s row, which began standing)
+    CHECK(after < 0.02);  // measured 0.012 m
+  }
+  CHECK(jump_rows == 1);
 }
 
 namespace {
