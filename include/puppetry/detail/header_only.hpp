@@ -7,8 +7,10 @@
 //     PUPPETRY_COMPILED_INSTANTIATING and PUPPETRY_INSTANTIATE_NAME 1 before its includes, so it
 //     sees block NAME as ordinary, non-inline definitions and every other block as declarations
 //     (each block is compiled in exactly one src/*.cpp, the TUs build in parallel).
-// The blocks (one per offline builder or runtime core, named after its header): CHARACTER,
-// PUPPET_MODEL_IO, BUILD_PUPPET, CONTROLLER, TRAIN_RECOGNISER, PERFORMER_EXAMPLES, TRACKER_MODEL.
+// The blocks (each in one header; the src/*.cpp of the same name compiles it): CHARACTER
+// (character.hpp, the facade), CONTROLLER (control/controller.hpp, ControllerCore),
+// BUILD_PUPPET (build/build_puppet.hpp), TRAIN_RECOGNISER (recognition/recogniser.hpp,
+// train_recogniser) and PUPPET_MODEL_IO (io/puppet_model_io.hpp, save/load).
 #pragma once
 
 #if defined(PUPPETRY_COMPILED_INSTANTIATING) || defined(PUPPETRY_COMPILED)
