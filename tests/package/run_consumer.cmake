@@ -19,7 +19,7 @@ if(MODE STREQUAL "installed")
   step("configure puppetry" ${CMAKE_COMMAND} -S ${PUPPETRY_SOURCE} -B ${WORK}/puppetry-build ${gen}
        -DCMAKE_INSTALL_PREFIX=${prefix} -DPUPPETRY_BUILD_TESTS=OFF -DPUPPETRY_BUILD_EXAMPLES=OFF
        -DPUPPETRY_BUILD_BENCHMARKS=OFF -DPUPPETRY_INSTALL=ON)
-  step("build puppetry" ${CMAKE_COMMAND} --build ${WORK}/puppetry-build)
+  step("build puppetry" ${CMAKE_COMMAND} --build ${WORK}/puppetry-build --parallel 2)  # the compiled unit: one TU per block
   step("install puppetry" ${CMAKE_COMMAND} --install ${WORK}/puppetry-build)
   foreach(f include/puppetry/core/skeleton.hpp include/puppetry/puppetry.hpp include/puppetry/version.hpp
             include/puppetry/concepts.hpp include/puppetry_formats/adapters/asf/asf.hpp
@@ -44,7 +44,7 @@ else()
        -DPUPPETRY_DIR=${PUPPETRY_SOURCE} -DCOMMON=${COMMON})
   message("${step_output}")
 endif()
-step("build consumer" ${CMAKE_COMMAND} --build ${WORK}/consumer-build)
+step("build consumer" ${CMAKE_COMMAND} --build ${WORK}/consumer-build --parallel 2)
 step("run consumer" ${CMAKE_COMMAND} --build ${WORK}/consumer-build --target run_consumer)
 message("${step_output}")
 if(NOT step_output MATCHES "consumer core: ok")
