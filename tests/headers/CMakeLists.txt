@@ -15,6 +15,9 @@ endif()
 file(GLOB_RECURSE _puppetry_headers CONFIGURE_DEPENDS RELATIVE ${PUPPETRY_SOURCE_DIR}/include
      ${PUPPETRY_SOURCE_DIR}/include/puppetry/*.hpp)
 list(SORT _puppetry_headers)
+# detail/character_impl.hpp is the facade's definitions block, never included on its own: its
+# check is src/character.cpp (which includes <puppetry/character.hpp> with the block on).
+list(REMOVE_ITEM _puppetry_headers puppetry/detail/character_impl.hpp)
 set(_tus_core)
 set(_tus_json)
 set(_tus_flann)
