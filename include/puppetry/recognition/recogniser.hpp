@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -275,82 +277,144 @@ struct RecogniserModel {
   int motion_count() const { return static_cast<int>(motions.size()); }
 };
 
-/// Exact brute-force k-nearest search over the model's columns, cache-friendly (one GEMV over
-/// a contiguous float matrix, then a partial selection). No allocation after construction.
+/// Exact brute-force k-nearest search over the model's columns, cache-friendly: for each new query
+/// one GEMV over a contiguous float matrix and the squared distances of every column; each knn()
+/// call is then a pruned selection over its range. No allocation after construction.
 struct BruteForceSearch {
+  static constexpr int kBlock = 8;   ///< columns per block of the pruning minima
+  static constexpr int kMemo = 32;   ///< (range, k) of the calls whose last result is kept
   const RecogniserModel* m = nullptr;
-  Eigen::VectorXf dist;
-  Eigen::VectorXf last_q;  ///< the query whose distances `dist` holds over [lo, hi)
-  Eigen::VectorXf score;   ///< squared distances of the columns scanned
+  Eigen::VectorXf dist;    ///< dot products of the columns with last_q
+  Eigen::VectorXf last_q;  ///< the query whose scores `score` holds (every column)
+  Eigen::VectorXf score;   ///< squared distances of every column to last_q, clamped at 0
   Eigen::MatrixXf Yt;      ///< the model's Y transposed (n x dims, column-major)
-  std::vector<float> bmin, bsel;  ///< per block of scores: its minimum (and a copy to select in)
-  int lo = 0, hi = 0;
+  std::vector<float> bmin, bsel;    ///< per block of kBlock scores: its minimum; the k smallest of them
+  std::vector<std::uint64_t> keys;  ///< (score bits, column) of the columns a call selects among
+  /// The last result of each (begin, end, k) asked: its columns, to bound the next query's k-th
+  /// distance (any k columns of the range do; the last query's nearest, scored again, are close).
+  struct Memo {
+    int begin = -1, end = -1, k = 0;
+    std::vector<int> idx;
+  };
+  std::vector<Memo> memo;
+  bool scored = false, blocked = false;
 
   BruteForceSearch() = default;
   explicit BruteForceSearch(const RecogniserModel& model)
       : m(&model), dist(model.size()), last_q(Eigen::VectorXf::Zero(model.Y.rows())), score(model.size()), Yt(model.Y.transpose()),
-        bmin(static_cast<std::size_t>(model.size() / 4 + 1)), bsel(bmin.size()) {}
+        bmin(static_cast<std::size_t>(model.size() / kBlock + 1)), bsel(bmin.size()), keys(static_cast<std::size_t>(model.size())),
+        memo(kMemo) {
+    for (Memo& e : memo) e.idx.reserve(256);
+  }
 
   static const char* name() { return "brute"; }
 
   /// The `k` nearest columns in [begin, end) to q (squared distances, ascending; ties: the lower
-  /// column first); returns how many. A query equal to the last one, within the columns it was
-  /// scored over, reuses those scores (the recogniser asks one window several times).
+  /// column first); returns how many. A query equal to the last one reuses its scores (the
+  /// recogniser asks one window several times).
   int knn(const float* q, int k, int begin, int end, int* idx, float* d) {
     const int n = end - begin;
     if (n <= 0 || k <= 0) return 0;
     const int d_in = static_cast<int>(m->Y.rows());
-    Eigen::Map<const Eigen::VectorXf> Q(q, d_in);
-    if (!(begin >= lo && end <= hi && std::equal(q, q + d_in, last_q.data()))) {
-      dist.segment(begin, n).noalias() = Yt.middleRows(begin, n) * Q;  // column-major: vectorised over windows
+    const int N = static_cast<int>(Yt.rows());
+    if (!scored || !std::equal(q, q + d_in, last_q.data())) {
+      Eigen::Map<const Eigen::VectorXf> Q(q, d_in);
+      dist.noalias() = Yt * Q;  // column-major: vectorised over windows
       last_q = Q;
-      lo = begin;
-      hi = end;
-    }
-    const float qn = Q.squaredNorm();
-    float* v2 = score.data();
-    {
-      const float* dot = dist.data() + begin;
-      const float* yn = m->ynorm.data() + begin;
-      for (int i = 0; i < n; ++i) {  // vectorised: squared distances, clamped at 0
+      scored = true;
+      blocked = false;
+      const float qn = Q.squaredNorm();
+      float* v2 = score.data();
+      const float* dot = dist.data();
+      const float* yn = m->ynorm.data();
+      for (int i = 0; i < N; ++i) {  // vectorised: squared distances, clamped at 0
         const float v = yn[i] - 2.0f * dot[i] + qn;
         v2[i] = v < 0 ? 0.0f : v;
       }
     }
-    // Block pruning (exact): the k-th smallest of the blocks' minima bounds the k-th smallest
-    // score from above (those k minima are k scores), so only blocks whose minimum is within it
-    // are scanned, and only their scores within it; the scan keeps the column order, so the
-    // result (and its ties) is that of a scan of every column.
-    const int bs = std::max(4, std::min(64, n / (4 * k)));
-    const int nb = (n + bs - 1) / bs;
+    const float* v2 = score.data();
+    // Pruning (exact): the largest score of any k columns of the range bounds its k-th smallest
+    // score from above, so only the range's scores within it can be among the k nearest. The k
+    // columns: the last result of the same call (its nearest then, near now too), else the blocks'
+    // minima (the k smallest of the minima of the blocks inside the range). The scores within the
+    // bound are gathered as keys (score bits, column): a non-negative float's bits order as the
+    // float, so the k smallest keys are the k nearest, ties in column order, as a full scan gives.
+    Memo* mem = nullptr;
+    for (Memo& e : memo)
+      if (e.begin == begin && e.end == end && e.k == k) { mem = &e; break; }
+    if (!mem)
+      for (Memo& e : memo)
+        if (e.begin < 0 && k <= static_cast<int>(e.idx.capacity())) {
+          mem = &e;
+          mem->begin = begin;
+          mem->end = end;
+          mem->k = k;
+          break;
+        }
     float bound = std::numeric_limits<float>::infinity();
-    if (nb >= k && nb <= static_cast<int>(bmin.size())) {
-      for (int b = 0; b < nb; ++b) {
-        const int e = std::min(n, (b + 1) * bs);
-        float mn = v2[b * bs];
-        for (int i = b * bs + 1; i < e; ++i) mn = v2[i] < mn ? v2[i] : mn;
-        bmin[b] = mn;
-        bsel[b] = mn;
+    if (mem && static_cast<int>(mem->idx.size()) == k) {
+      bound = 0.0f;
+      for (int i : mem->idx) bound = v2[i] > bound ? v2[i] : bound;
+    } else {
+      const int fb = (begin + kBlock - 1) / kBlock, lb = end / kBlock;  // whole blocks [fb, lb)
+      if (lb - fb >= k) {
+        block_minima();
+        std::copy(bmin.data() + fb, bmin.data() + lb, bsel.data());
+        std::nth_element(bsel.data(), bsel.data() + (k - 1), bsel.data() + (lb - fb));
+        bound = bsel[static_cast<std::size_t>(k - 1)];
       }
-      std::nth_element(bsel.data(), bsel.data() + (k - 1), bsel.data() + nb);
-      bound = bsel[k - 1];
     }
-    int found = 0;
-    float worst = std::numeric_limits<float>::infinity();  // d[k - 1] once k are held
-    for (int b = 0; b < nb; ++b) {
-      if (bound < std::numeric_limits<float>::infinity() && bmin[b] > bound) continue;
-      const int e = std::min(n, (b + 1) * bs);
-      for (int i = b * bs; i < e; ++i) {
-        const float v = v2[i];
-        if (!(v < worst) || v > bound) continue;
-        int p = found < k ? found++ : k - 1;
-        while (p > 0 && d[p - 1] > v) { d[p] = d[p - 1]; idx[p] = idx[p - 1]; --p; }
-        d[p] = v;
-        idx[p] = begin + i;
-        if (found == k) worst = d[k - 1];
+    std::uint64_t* key = keys.data();
+    int nk = 0;
+    auto gather = [&](int a, int e) {
+      for (int i = a; i < e; ++i)
+        if (!(v2[i] > bound)) key[nk++] = (std::uint64_t(float_bits(v2[i])) << 32) | std::uint32_t(i);
+    };
+    {
+      // the bound rejects most: whole blocks by their minimum
+      const int fb = (begin + kBlock - 1) / kBlock, lb = end / kBlock;
+      if (lb <= fb) {
+        gather(begin, end);
+      } else {
+        block_minima();
+        gather(begin, fb * kBlock);
+        const float* bm = bmin.data();
+        for (int b = fb; b < lb; ++b)
+          if (!(bm[b] > bound)) gather(b * kBlock, (b + 1) * kBlock);
+        gather(lb * kBlock, end);
       }
+    }
+    const int found = std::min(k, nk);
+    if (nk > found) std::nth_element(key, key + (found - 1), key + nk);
+    std::sort(key, key + found);
+    if (mem) mem->idx.clear();
+    for (int a = 0; a < found; ++a) {
+      idx[a] = static_cast<int>(key[a] & 0xffffffffu);
+      d[a] = v2[idx[a]];
+      if (mem) mem->idx.push_back(idx[a]);
     }
     return found;
+  }
+
+ private:
+  /// bmin of the current scores (once per query).
+  void block_minima() {
+    if (blocked) return;
+    const float* v2 = score.data();
+    for (int b = 0; b < static_cast<int>(Yt.rows()) / kBlock; ++b) {
+      const float* s = v2 + b * kBlock;
+      float mn = s[0];
+      for (int i = 1; i < kBlock; ++i) mn = s[i] < mn ? s[i] : mn;
+      bmin[static_cast<std::size_t>(b)] = mn;
+    }
+    blocked = true;
+  }
+  /// Bits of a score (>= 0; -0 as +0): ordered as the scores.
+  static std::uint32_t float_bits(float v) {
+    std::uint32_t u;
+    const float w = v + 0.0f;
+    std::memcpy(&u, &w, sizeof u);
+    return u;
   }
 };
 
@@ -596,7 +660,7 @@ class Recogniser {
     slot_i_.resize(static_cast<std::size_t>(I * model_->config.vote_pool));
     slot_pd_.resize(static_cast<std::size_t>(I * model_->config.vote_pool * kBodyPartCount));
     zv_.resize(static_cast<std::size_t>(D));
-    sq_.resize(static_cast<std::size_t>(D));
+    sq_.resize(static_cast<std::size_t>(std::max(D, I * model_->config.vote_pool)));
     hyp_motion_.resize(model_->config.hypotheses.size());
     expl_i_.resize(static_cast<std::size_t>(2 * model_->pool_size()));
     expl_d_.resize(static_cast<std::size_t>(2 * model_->pool_size()));
@@ -724,29 +788,37 @@ class Recogniser {
       const int D = M.space.in_dims;
       for (int r = 0; r < D; ++r) zv_[static_cast<std::size_t>(r)] = z_[static_cast<std::size_t>(M.zv_perm[static_cast<std::size_t>(r)])];
       for (int c = 0; c < I; ++c)
-        for (int a = 0; a < std::min(V, pool_n_[static_cast<std::size_t>(c)]); ++a, ++slots) {
-          const int i = pool_i_[static_cast<std::size_t>(c * P + a)];
-          slot_i_[static_cast<std::size_t>(slots)] = i;
-          const float* col = M.Zv.col(i).data();
-          float* pd = slot_pd_.data() + slots * kBodyPartCount;
-          float* e2 = sq_.data();
-          const float* zv = zv_.data();
-          for (int r = 0; r < D; ++r) e2[r] = (zv[r] - col[r]) * (zv[r] - col[r]);  // vectorised
-          for (int p = 0; p < kBodyPartCount; ++p) {
-            float t = 0;
-            for (int r = M.zv_begin[static_cast<std::size_t>(p)]; r < M.zv_begin[static_cast<std::size_t>(p) + 1]; ++r) t += e2[r];
-            pd[p] = t;
-          }
+        for (int a = 0; a < std::min(V, pool_n_[static_cast<std::size_t>(c)]); ++a, ++slots)
+          slot_i_[static_cast<std::size_t>(slots)] = pool_i_[static_cast<std::size_t>(c * P + a)];
+      // slot_pd_ is part-major (part p of slot s at p * S + s): kSlotGroup slots at a time, each
+      // part's sum in row order per slot (the same float sums as one slot at a time), the slots'
+      // independent sums interleaved
+      const int S = static_cast<int>(slot_i_.size());
+      const float* zv = zv_.data();
+      for (int g = 0; g < slots; g += kSlotGroup) {
+        const float* col[kSlotGroup];
+        for (int j = 0; j < kSlotGroup; ++j) col[j] = M.Zv.col(slot_i_[static_cast<std::size_t>(std::min(g + j, slots - 1))]).data();
+        for (int p = 0; p < kBodyPartCount; ++p) {
+          float t[kSlotGroup] = {};
+          for (int r = M.zv_begin[static_cast<std::size_t>(p)]; r < M.zv_begin[static_cast<std::size_t>(p) + 1]; ++r)
+            for (int j = 0; j < kSlotGroup; ++j) {
+              const float e = zv[r] - col[j][r];
+              t[j] += e * e;
+            }
+          for (int j = 0; j < kSlotGroup && g + j < slots; ++j) slot_pd_[static_cast<std::size_t>(p * S + g + j)] = t[j];
         }
+      }
       for (int h = 1; h < H; ++h) {
         const BodyPartMask hm = M.config.hypotheses[static_cast<std::size_t>(h)];
+        // the remaining parts' sums, in part order per slot (vectorised over the slots)
+        float* t = sq_.data();
+        for (int s = 0; s < slots; ++s) t[s] = 0.0f;
+        for (int p = 0; p < kBodyPartCount; ++p)
+          if (!(hm & (1u << p)))
+            for (int s = 0; s < slots; ++s) t[s] += slot_pd_[static_cast<std::size_t>(p * S + s)];
         int f = 0;
-        for (int s = 0; s < slots; ++s) {
-          float t = 0;
-          for (int p = 0; p < kBodyPartCount; ++p)
-            if (!(hm & (1u << p))) t += slot_pd_[static_cast<std::size_t>(s * kBodyPartCount + p)];
-          insert_nearest(t, slot_i_[static_cast<std::size_t>(s)], k, f);
-        }
+        for (int s = 0; s < slots; ++s)
+          if (f < k || t[s] < dst_[static_cast<std::size_t>(k - 1)]) insert_nearest(t[s], slot_i_[static_cast<std::size_t>(s)], k, f);
         hyp_motion_[static_cast<std::size_t>(h)] = f > 0 ? vote(f) : hyp_motion_[0];
       }
       // the other motion proposed by the most hypotheses (ties: the first in the table)
@@ -806,6 +878,7 @@ class Recogniser {
   const double* part_distances() const { return part_distance_; }
 
  private:
+  static constexpr int kSlotGroup = 8;  ///< slots whose part distances are summed together
   static std::shared_ptr<const RecogniserModel> checked(std::shared_ptr<const RecogniserModel> m) {
     if (!m) throw Error("Recogniser: no model");
     if (m->size() == 0) throw Error("Recogniser: model has no windows");
