@@ -232,9 +232,23 @@ struct RecogniserModel {
     double* pd = scratch;                              // n x kBodyPartCount
     double* total = scratch + n * kBodyPartCount;      // n
     double* sel = total + n;                           // K rest distances (selection)
+    if (separate_part_features()) {
+      for (int a = 0; a < n; a += kPartGroup) {
+        int c[kPartGroup];
+        double g[kPartGroup];
+        for (int j = 0; j < kPartGroup; ++j) c[j] = cand[std::min(a + j, n - 1)];
+        for (int p = 0; p < kBodyPartCount; ++p) {
+          part_distance_group(p, z, c, g);
+          for (int j = 0; j < kPartGroup && a + j < n; ++j) pd[(a + j) * kBodyPartCount + p] = g[j];
+        }
+      }
+    } else {
+      for (int a = 0; a < n; ++a)
+        for (int p = 0; p < kBodyPartCount; ++p) pd[a * kBodyPartCount + p] = part_distance(p, z, cand[a]);
+    }
     for (int a = 0; a < n; ++a) {
       double t = 0;
-      for (int p = 0; p < kBodyPartCount; ++p) t += (pd[a * kBodyPartCount + p] = part_distance(p, z, cand[a]));
+      for (int p = 0; p < kBodyPartCount; ++p) t += pd[a * kBodyPartCount + p];
       total[a] = t;
     }
     for (int p = 0; p < kBodyPartCount; ++p) {
@@ -258,6 +272,60 @@ struct RecogniserModel {
       for (int q = 0; q < found; ++q) best = std::min(best, selv[q]);
       out[p] = best;
     }
+  }
+  static constexpr int kPartGroup = 4;  ///< candidates whose part distances are reduced together
+  /// part_distance(p, z, c[j]) for the kPartGroup columns c of Zp (separate part features) into
+  /// out: per column the float arithmetic of Eigen's squaredNorm() of the difference (its linear
+  /// vectorised reduction: two packet accumulators, the odd packet, predux, the scalar tail; Redux.h,
+  /// Eigen 3.4), the columns' independent reductions interleaved. Same bits as part_distance.
+  void part_distance_group(int p, const float* z, const int* c, double* out) const {
+    namespace ei = Eigen::internal;
+    using Packet = ei::packet_traits<float>::type;
+    constexpr int PS = ei::packet_traits<float>::size;
+    constexpr int G = kPartGroup;
+    const int b = part_begin[static_cast<std::size_t>(p)], len = part_begin[static_cast<std::size_t>(p) + 1] - b;
+    const float* zb = z + b;
+    const float* col[G];
+    for (int j = 0; j < G; ++j) col[j] = Zp.col(c[j]).data() + b;
+    float res[G];
+    const int size2 = (len / (2 * PS)) * (2 * PS), size1 = (len / PS) * PS;
+    auto sq = [&](int j, int i) {
+      const Packet e = ei::psub(ei::ploadu<Packet>(zb + i), ei::ploadu<Packet>(col[j] + i));
+      return ei::pmul(e, e);
+    };
+    if (len == 0) {
+      for (int j = 0; j < G; ++j) res[j] = 0.0f;
+    } else if (size1 == 0) {
+      for (int j = 0; j < G; ++j) {
+        float e = zb[0] - col[j][0];
+        res[j] = e * e;
+        for (int i = 1; i < len; ++i) {
+          e = zb[i] - col[j][i];
+          res[j] = res[j] + e * e;
+        }
+      }
+    } else {
+      Packet r0[G], r1[G];
+      for (int j = 0; j < G; ++j) r0[j] = sq(j, 0);
+      if (size1 > PS) {
+        for (int j = 0; j < G; ++j) r1[j] = sq(j, PS);
+        for (int i = 2 * PS; i < size2; i += 2 * PS)
+          for (int j = 0; j < G; ++j) {
+            r0[j] = ei::padd(r0[j], sq(j, i));
+            r1[j] = ei::padd(r1[j], sq(j, i + PS));
+          }
+        for (int j = 0; j < G; ++j) r0[j] = ei::padd(r0[j], r1[j]);
+        if (size1 > size2)
+          for (int j = 0; j < G; ++j) r0[j] = ei::padd(r0[j], sq(j, size2));
+      }
+      for (int j = 0; j < G; ++j) res[j] = ei::predux(r0[j]);
+      for (int i = size1; i < len; ++i)
+        for (int j = 0; j < G; ++j) {
+          const float e = zb[i] - col[j][i];
+          res[j] = res[j] + e * e;
+        }
+    }
+    for (int j = 0; j < G; ++j) out[j] = static_cast<double>(res[j]);
   }
   /// Squared distance over body part p between standardised part features z and column i
   /// (of Zp with separate part features, else of Z).
