@@ -66,3 +66,40 @@ TEST_CASE("BruteForceSearch equals a full sort of the squared distances (ties in
   }
   CHECK(checked > 500);
 }
+
+TEST_CASE("RecogniserModel::part_distance_group gives part_distance's bits (any part length)", "[search][speed]") {
+  // the interleaved reduction must repeat Eigen's squaredNorm arithmetic exactly: every part
+  // length around the packet sizes (0 .. 41 dims), candidates with repeated columns
+  std::mt19937 rng(3);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  RecogniserModel M;
+  const int lengths[kBodyPartCount] = {0, 1, 3, 17, 33, 41};
+  M.part_begin[0] = 0;
+  for (int p = 0; p < kBodyPartCount; ++p) M.part_begin[static_cast<std::size_t>(p) + 1] = M.part_begin[static_cast<std::size_t>(p)] + lengths[p];
+  const int dims = M.part_begin[kBodyPartCount], n = 50;
+  M.Zp.resize(dims, n);
+  for (int i = 0; i < n; ++i)
+    for (int r = 0; r < dims; ++r) M.Zp(r, i) = g(rng) * 3.0f;
+  std::vector<float> zq(static_cast<std::size_t>(dims));
+  int compared = 0, nonzero = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    for (auto& v : zq) v = g(rng) * 3.0f;
+    for (int rep = 0; rep < 8; ++rep) {  // parts start at offsets 0, 0, 1, 4, 21, 54 of 95-float columns: unaligned
+      int c[RecogniserModel::kPartGroup];
+      for (int j = 0; j < RecogniserModel::kPartGroup; ++j) c[j] = static_cast<int>(rng() % n);
+      c[RecogniserModel::kPartGroup - 1] = c[0];
+      for (int p = 0; p < kBodyPartCount; ++p) {
+        double out[RecogniserModel::kPartGroup];
+        M.part_distance_group(p, zq.data(), c, out);
+        for (int j = 0; j < RecogniserModel::kPartGroup; ++j) {
+          const double ref = M.part_distance(p, zq.data(), c[j]);
+          CHECK(out[j] == ref);  // bit-identical, not approximately
+          ++compared;
+          nonzero += ref > 0;
+        }
+      }
+    }
+  }
+  CHECK(compared == 20 * 8 * kBodyPartCount * RecogniserModel::kPartGroup);
+  CHECK(nonzero > compared / 2);
+}

@@ -452,9 +452,20 @@ struct BruteForceSearch {
         gather(lb * kBlock, end);
       }
     }
-    const int found = std::min(k, nk);
-    if (nk > found) std::nth_element(key, key + (found - 1), key + nk);
-    std::sort(key, key + found);
+    int found = 0;
+    if (nk > 4 * k) {
+      found = k;
+      std::nth_element(key, key + (k - 1), key + nk);
+      std::sort(key, key + k);
+    } else {
+      for (int a = 0; a < nk; ++a) {  // a few more than k: insert each into the k smallest
+        const std::uint64_t v = key[a];
+        if (found == k && !(v < key[k - 1])) continue;
+        int p = found < k ? found++ : k - 1;
+        while (p > 0 && key[p - 1] > v) { key[p] = key[p - 1]; --p; }
+        key[p] = v;
+      }
+    }
     if (mem) mem->idx.clear();
     for (int a = 0; a < found; ++a) {
       idx[a] = static_cast<int>(key[a] & 0xffffffffu);
