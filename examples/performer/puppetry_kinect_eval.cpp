@@ -30,6 +30,7 @@ const char* kUsage =
     "  --off S                hysteresis: seconds back within threshold before the clip drives a part [0.6]\n"
     "  --on S                 hysteresis: seconds out of threshold before the performer drives a part [0.3]\n"
     "  --window-ms MS --k N --mc-skip-cost X --dm-parts N --pca N --balance B   recogniser levers\n"
+    "  --limb-cost            the hypothesis vote's explanation cost over the limbs in a shared unit (RecogniserConfig::limb_cost)\n"
     "  --root-weight W --vspeed-weight W --speed-weight W      feature block weights\n"
     "  --part-subwindows N --part-pool N --part-percentile Q   the part rule (RecogniserConfig)\n"
     "  --travel-weight W      root travel block weight [32: performer_recogniser_config()]; 0 = off (RecogniserConfig{})\n"
@@ -140,6 +141,7 @@ int main(int argc, char** argv) {
       else if (o == "--window-ms") opt.config.window_ms = num(o, val());
       else if (o == "--k") opt.config.k = static_cast<int>(num(o, val()));
       else if (o == "--mc-skip-cost") opt.config.mc_skip_cost = num(o, val());
+      else if (o == "--limb-cost") opt.config.limb_cost = true;
       else if (o == "--pca") opt.config.pca_dims = static_cast<int>(num(o, val()));
       else if (o == "--root-weight") opt.config.root_weight = num(o, val());
       else if (o == "--vspeed-weight") opt.config.vspeed_weight = num(o, val());

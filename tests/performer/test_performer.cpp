@@ -275,3 +275,31 @@ TEST_CASE("Kinect: leave-one-subject-out targets (jogging, walks, standing, arm 
   CHECK(s.other_by_action.at("bend")[F].share() > 0.5);          // measured 57.1 %
   CHECK(s.other_by_action.at("forward_kick")[F].share() > 0.49);  // measured 49.7 % with the vote (50.8 % before)
 }
+
+// Issue 12, RecogniserConfig::limb_cost (opt-in): the explanation cost over the limbs in a unit
+// shared by the motions. Two folds (s01, s04) of the leave-one-subject-out above, standing arm
+// waves after 1.2 s -> legs idle, filtered: measured 31.4 % by default, 54.3 % with limb_cost
+// (2026-12-18; all 7 folds 44.7 -> 60.1 %, docs/performer-space.md). Target >= 90 %: not reached.
+TEST_CASE("Kinect: limb_cost keeps the legs of standing wavers idle more often (two folds)", "[performer][data]") {
+  const auto dir = puppetry_test::kinect_dir();
+  PUPPETRY_REQUIRE_DATA(dir, "Kinect recordings");
+  const auto cmu_dir = puppetry_test::cmu_dir();
+  PUPPETRY_REQUIRE_DATA(cmu_dir, "CMU clips");
+  performer::KinectEvalOptions opt;
+  opt.progress = false;
+  opt.only_subjects = {"s01", "s04"};
+  const auto db = performer::load_cmu((cmu_dir / "INDEX.tsv").string(), opt.config);
+  const auto set = performer::load_mimicry((dir / "MIMICRY.tsv").string());
+  const auto base = performer::evaluate_kinect(db, set, opt);
+  opt.config.limb_cost = true;
+  const auto limb = performer::evaluate_kinect(db, set, opt);
+  const int F = 1;  // filtered
+  const auto& b = base.total.wave_legs_idle[F];
+  const auto& l = limb.total.wave_legs_idle[F];
+  INFO("legs idle: default " << b.share() << " of " << b.n << ", limb_cost " << l.share() << " of " << l.n);
+  REQUIRE(b.n == 440);
+  REQUIRE(l.n == b.n);
+  CHECK(l.share() >= 0.50);               // measured 54.3 %
+  CHECK(l.share() >= b.share() + 0.15);   // measured +22.9 points
+  CHECK(limb.total.stand_idle[F].share() >= base.total.stand_idle[F].share() - 0.01);
+}

@@ -83,8 +83,9 @@ struct RecogniserConfig {
   /// motions are then explained part by part (the part rule above): the whole-body vote's and the
   /// other motion proposed by the most hypotheses. Cost of an explanation = sum over the six parts
   /// of d_p / HC threshold_p, a part beyond its threshold costing `part_penalty` (it is the
-  /// performer's); the hypotheses' motion pays `switch_margin` on top. Lowest cost wins; DM when
-  /// both have `dm_out_parts` parts beyond their DM thresholds. {0} alone = the whole-body vote.
+  /// performer's); the hypotheses' motion pays `switch_margin` on top (`limb_cost`: another
+  /// cost). Lowest cost wins; DM when both have `dm_out_parts` parts beyond their DM thresholds.
+  /// {0} alone = the whole-body vote.
   std::vector<BodyPartMask> hypotheses = default_hypotheses();
   /// Per motion, the nearest windows (whole-body search features) the hypotheses vote among.
   int vote_pool = 16;
@@ -101,6 +102,15 @@ struct RecogniserConfig {
   /// default: the same figures as 0 on CMU segment-LOO, subject-LOO, --hybrid 60 and the Kinect
   /// LOSO with examples (6 costs the Kinect jogging 0.6 points; docs/recognition.md).
   double mc_skip_cost = 1.0;
+  /// The explanation cost over the limbs in a unit shared by the motions (issue 12, opt-in, off
+  /// by default): the sum over `hc_parts` only (head and torso count towards DM alone) of
+  /// d_p / sqrt(threshold_{m,p} x the median over motions of threshold_{.,p}), a part beyond its
+  /// HC threshold still costing `part_penalty`. With per-motion units a motion with loose
+  /// thresholds (the Kinect jogging examples) explains a standing performer's legs more cheaply
+  /// than idle does. Measured (docs/recognition.md): Kinect LOSO with examples, standing waves ->
+  /// legs idle 44.7 -> 60.1 %, CMU --hybrid 60 82.3 -> 83.3 %; but the clip database in tracker
+  /// space (--tracker-space) walks -> MC walk 75.8 -> 64.4 %, hence not the default.
+  bool limb_cost = false;
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
   /// both arms with the head.
@@ -603,6 +613,7 @@ class Recogniser {
     votes_.resize(static_cast<std::size_t>(model_->motion_count()));
     last_good_.fill(Eigen::Vector3d::Zero());
     ever_good_.fill(false);
+    cost_unit_ = explanation_units(*model_);
   }
 
   const RecogniserModel& model() const { return *model_; }
@@ -859,9 +870,29 @@ class Recogniser {
     classify_parts(motion, cand, kc, parts, dm_count);
     if (dm_count >= M.config.dm_out_parts) return false;
     cost = 0;
+    if (M.config.limb_cost) {
+      const double* unit = cost_unit_.data() + static_cast<std::size_t>(motion) * kBodyPartCount;
+      for (int p = 0; p < kBodyPartCount; ++p)
+        if (M.config.hc_parts & (1u << p)) cost += (parts & (1u << p)) ? M.config.part_penalty : part_distance_[p] / unit[p];
+      return true;
+    }
     for (int p = 0; p < kBodyPartCount; ++p)
       cost += (parts & (1u << p)) ? M.config.part_penalty : part_distance_[p] / std::max(1e-30, M.threshold(motion, p));
     return true;
+  }
+  /// Per motion and body part, the unit of explain()'s cost with limb_cost: sqrt(HC threshold x
+  /// the median over motions of that part's HC threshold) (motions x kBodyPartCount). Offline.
+  static std::vector<double> explanation_units(const RecogniserModel& M) {
+    const int I = M.motion_count();
+    std::vector<double> unit(static_cast<std::size_t>(I * kBodyPartCount)), t(static_cast<std::size_t>(I));
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      for (int c = 0; c < I; ++c) t[static_cast<std::size_t>(c)] = M.threshold(c, p);
+      std::sort(t.begin(), t.end());
+      const double median = t[static_cast<std::size_t>(I / 2)];  // the upper median
+      for (int c = 0; c < I; ++c)
+        unit[static_cast<std::size_t>(c * kBodyPartCount + p)] = std::max(1e-30, std::sqrt(M.threshold(c, p) * median));
+    }
+    return unit;
   }
   /// Per-part distances of the window to the candidates cand[0..kc) of `motion` (ascending
   /// whole-window distance) into part_distance_, and the parts beyond its HC / DM thresholds.
@@ -900,6 +931,7 @@ class Recogniser {
   std::vector<double> rawp_;      // part features (part_subwindows > 1)
   std::vector<float> zp_, zp_tmp_;
   std::vector<double> votes_;
+  std::vector<double> cost_unit_;  // explain()'s per motion and part unit (explanation_units)
   double part_distance_[kBodyPartCount] = {};
   double best_distance_[kBodyPartCount] = {};
   Intention intention_;
