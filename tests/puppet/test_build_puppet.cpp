@@ -214,6 +214,18 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
     CHECK(loaded->motions == built->motions);
     CHECK(loaded->library.clips.size() == built->library.clips.size());
     CHECK(loaded->window_frames() == built->window_frames());
+    if (method == PuppetMethod::Default) {  // the vote's switches round-trip (model file version 4: limb_cost)
+      PuppetModel edited = *built;
+      auto rm = std::make_shared<RecogniserModel>(*built->recogniser_model);
+      rm->config.limb_cost = !rm->config.limb_cost;
+      rm->config.mc_skip_cost += 0.5;
+      edited.recogniser_model = rm;
+      const std::string edited_file = (dir / "edited.puppet").string();
+      save_puppet_model(edited, edited_file);
+      const auto back = load_puppet_model(edited_file);
+      CHECK(back->recogniser_model->config.limb_cost == rm->config.limb_cost);
+      CHECK(back->recogniser_model->config.mc_skip_cost == rm->config.mc_skip_cost);
+    }
     const Performer perf = demo_performer();
     auto run = [&](const PuppetModel& m) {
       std::vector<Intention> out;

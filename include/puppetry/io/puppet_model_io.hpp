@@ -26,7 +26,7 @@
 
 namespace puppetry {
 
-inline constexpr std::uint32_t kPuppetModelVersion = 3;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost
+inline constexpr std::uint32_t kPuppetModelVersion = 4;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost; 4: limb_cost
 
 namespace model_io {
 
@@ -150,7 +150,7 @@ void describe(A& a, RecogniserConfig& c) {
   describe(a, c.max_calibration_windows), describe(a, c.local_scale), describe(a, c.search_every), describe(a, c.part_pool);
   describe(a, c.part_subwindows), describe(a, c.hypotheses), describe(a, c.vote_pool), describe(a, c.part_penalty);
   describe(a, c.switch_margin);
-  describe(a, c.mc_skip_cost);
+  describe(a, c.mc_skip_cost), describe(a, c.limb_cost);
 }
 template <class A>
 void describe(A& a, RecogniserModel& m) {
