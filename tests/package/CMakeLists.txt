@@ -1,5 +1,5 @@
 # Packaging: ctest builds and runs two small consumer projects against puppetry —
-#   package_installed:        `cmake --install` of this project into a temporary prefix, then
+#   package_installed:        `cmake --install` of this build tree (already built) into a temporary prefix, then
 #                             find_package(puppetry CONFIG REQUIRED [COMPONENTS json])
 #   package_add_subdirectory: add_subdirectory(puppetry) inside another project (checks that
 #                             puppetry's tests, examples, benchmarks and install rules are off)
@@ -14,7 +14,7 @@ if(TARGET puppetry-puppet)
   set(_embed -DEMBED_SOURCE=${PUPPETRY_SOURCE_DIR}/examples/tutorials/embed.cpp -DPUPPET=$<TARGET_FILE:puppetry-puppet>)
 endif()
 add_test(NAME package_installed
-  COMMAND ${CMAKE_COMMAND} ${_common} ${_embed} -DMODE=installed -DWORK=${_work}/installed
+  COMMAND ${CMAKE_COMMAND} ${_common} ${_embed} -DMODE=installed -DWORK=${_work}/installed -DBUILD_TREE=${CMAKE_BINARY_DIR}
           -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer_installed -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 add_test(NAME package_add_subdirectory
   COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=subdirectory -DWORK=${_work}/subdirectory

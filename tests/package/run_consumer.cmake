@@ -1,6 +1,7 @@
 # Runs one packaging test (see CMakeLists.txt). Inputs: MODE (installed|subdirectory),
 # PUPPETRY_SOURCE, CONSUMER, COMMON, WORK, GENERATOR, CXX; installed mode also EMBED_SOURCE (the
-# README snippet, examples/tutorials/embed.cpp) and PUPPET (puppetry-puppet, the agreement to match).
+# README snippet, examples/tutorials/embed.cpp) and PUPPET (puppetry-puppet, the agreement to match),
+# and BUILD_TREE (install that built tree; without it, configure and build a package-only tree).
 function(step what)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -16,11 +17,17 @@ set(gen -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release)
 
 if(MODE STREQUAL "installed")
   set(prefix ${WORK}/prefix)
-  step("configure puppetry" ${CMAKE_COMMAND} -S ${PUPPETRY_SOURCE} -B ${WORK}/puppetry-build ${gen}
-       -DCMAKE_INSTALL_PREFIX=${prefix} -DPUPPETRY_BUILD_TESTS=OFF -DPUPPETRY_BUILD_EXAMPLES=OFF
-       -DPUPPETRY_BUILD_BENCHMARKS=OFF -DPUPPETRY_INSTALL=ON)
-  step("build puppetry" ${CMAKE_COMMAND} --build ${WORK}/puppetry-build --parallel 2)  # the compiled unit: one TU per block
-  step("install puppetry" ${CMAKE_COMMAND} --install ${WORK}/puppetry-build)
+  if(BUILD_TREE)
+    # `cmake --install` of the build ctest runs in (already built: the compiled unit is not
+    # compiled a second time), as a user installs what they built.
+    step("install puppetry" ${CMAKE_COMMAND} --install ${BUILD_TREE} --prefix ${prefix})
+  else()
+    step("configure puppetry" ${CMAKE_COMMAND} -S ${PUPPETRY_SOURCE} -B ${WORK}/puppetry-build ${gen}
+         -DCMAKE_INSTALL_PREFIX=${prefix} -DPUPPETRY_BUILD_TESTS=OFF -DPUPPETRY_BUILD_EXAMPLES=OFF
+         -DPUPPETRY_BUILD_BENCHMARKS=OFF -DPUPPETRY_INSTALL=ON)
+    step("build puppetry" ${CMAKE_COMMAND} --build ${WORK}/puppetry-build --parallel 2)  # the compiled unit: one TU per block
+    step("install puppetry" ${CMAKE_COMMAND} --install ${WORK}/puppetry-build)
+  endif()
   foreach(f include/puppetry/core/skeleton.hpp include/puppetry/puppetry.hpp include/puppetry/version.hpp
             include/puppetry/concepts.hpp include/puppetry_formats/adapters/asf/asf.hpp
             include/puppetry_formats/adapters/bvh/bvh.hpp include/puppetry_formats/adapters/recording/recording.hpp
