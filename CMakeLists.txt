@@ -99,6 +99,17 @@ function(puppetry_use_compiled target)
   endif()
 endfunction()
 
+# Writes a generated source only when its content changed (no needless rebuilds).
+function(puppetry_write_if_changed path content)
+  set(_old "")
+  if(EXISTS ${path})
+    file(READ ${path} _old)
+  endif()
+  if(NOT _old STREQUAL content)
+    file(WRITE ${path} "${content}")
+  endif()
+endfunction()
+
 # Every directory below the calling directory with a CMakeLists.txt is a component.
 macro(puppetry_add_component_dirs)
   file(GLOB _puppetry_children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
