@@ -45,6 +45,7 @@ const char* kUsage =
     "    part rule: --part-subwindows N [5] --part-pool N [32] (--percentile [0.75]);\n"
     "    vote: --hypotheses default|none [default: the part-hypothesis table] --vote-pool N [16] --part-penalty B [1] --switch-margin X [0.5] --mc-skip-cost X [1]\n"
     "          --limb-cost (explanation cost over the limbs in a unit shared by the motions: RecogniserConfig::limb_cost)\n"
+    "          --step-quantile Q (step evidence: a motion cannot explain legs that step less than its windows' Q quantile; 0 = off)\n"
     "      --hypothesis-table M,M,... (part masks, bit 0 head .. 5 right leg; first 0)\n"
     "    --whole-window-parts: the first release's rule (1, 0, 0.90), as on the performer path\n"
     "  --stream             stream every clip through Recogniser::push + IntentionFilter (subject held out)\n"
@@ -238,6 +239,7 @@ int main(int argc, char** argv) {
       else if (o == "--switch-margin") opt.config.switch_margin = parse_double(o, val());
       else if (o == "--mc-skip-cost") opt.config.mc_skip_cost = parse_double(o, val());
       else if (o == "--limb-cost") opt.config.limb_cost = true;
+      else if (o == "--step-quantile") opt.config.step_quantile = num(o, val());
       else if (o == "--hypothesis-table") {  // comma-separated part masks (bits: head torso larm rarm lleg rleg)
         opt.config.hypotheses.clear();
         std::stringstream ss(val());

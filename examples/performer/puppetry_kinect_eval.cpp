@@ -31,6 +31,7 @@ const char* kUsage =
     "  --on S                 hysteresis: seconds out of threshold before the performer drives a part [0.3]\n"
     "  --window-ms MS --k N --mc-skip-cost X --dm-parts N --pca N --balance B   recogniser levers\n"
     "  --limb-cost            the hypothesis vote's explanation cost over the limbs in a shared unit (RecogniserConfig::limb_cost)\n"
+    "  --step-quantile Q      step evidence: a motion cannot explain legs that step less than its windows' Q quantile (RecogniserConfig::step_quantile) [0]\n"
     "  --root-weight W --vspeed-weight W --speed-weight W      feature block weights\n"
     "  --part-subwindows N --part-pool N --part-percentile Q   the part rule (RecogniserConfig)\n"
     "  --travel-weight W      root travel block weight [32: performer_recogniser_config()]; 0 = off (RecogniserConfig{})\n"
@@ -142,6 +143,7 @@ int main(int argc, char** argv) {
       else if (o == "--k") opt.config.k = static_cast<int>(num(o, val()));
       else if (o == "--mc-skip-cost") opt.config.mc_skip_cost = num(o, val());
       else if (o == "--limb-cost") opt.config.limb_cost = true;
+      else if (o == "--step-quantile") opt.config.step_quantile = num(o, val());
       else if (o == "--pca") opt.config.pca_dims = static_cast<int>(num(o, val()));
       else if (o == "--root-weight") opt.config.root_weight = num(o, val());
       else if (o == "--vspeed-weight") opt.config.vspeed_weight = num(o, val());

@@ -20,6 +20,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
@@ -200,6 +201,7 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
     auto model = std::make_shared<RecogniserModel>(train_recogniser(db, train, opt.config));
     if ((opt.examples || opt.tracker_model) && opt.performer_thresholds)
       calibrate_performer_thresholds(*model, db, perf, opt.threshold_percentile, opt.threshold_slack);
+    if (std::getenv("K4_FLOORS")) { std::fprintf(stderr, "floors %s:", subject.c_str()); for (double f : model->step_floor) std::fprintf(stderr, " %.3f", f); std::fprintf(stderr, "\n"); }
     Recogniser<> rec(model);
     KinectScores sc;
     for (const auto& r : set.recordings) {

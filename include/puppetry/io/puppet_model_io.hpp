@@ -26,7 +26,7 @@
 
 namespace puppetry {
 
-inline constexpr std::uint32_t kPuppetModelVersion = 4;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost; 4: limb_cost
+inline constexpr std::uint32_t kPuppetModelVersion = 5;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost; 4: limb_cost; 5: step_quantile, step_floor
 
 namespace model_io {
 
@@ -150,7 +150,7 @@ void describe(A& a, RecogniserConfig& c) {
   describe(a, c.max_calibration_windows), describe(a, c.local_scale), describe(a, c.search_every), describe(a, c.part_pool);
   describe(a, c.part_subwindows), describe(a, c.hypotheses), describe(a, c.vote_pool), describe(a, c.part_penalty);
   describe(a, c.switch_margin);
-  describe(a, c.mc_skip_cost), describe(a, c.limb_cost);
+  describe(a, c.mc_skip_cost), describe(a, c.limb_cost), describe(a, c.step_quantile);
 }
 template <class A>
 void describe(A& a, RecogniserModel& m) {
@@ -162,6 +162,7 @@ void describe(A& a, RecogniserModel& m) {
   describe(a, m.Zv), describe(a, m.zv_perm), describe(a, m.zv_begin);
   describe(a, m.part_features), describe(a, m.part_space), describe(a, m.Zp);
   describe(a, m.part_perm), describe(a, m.part_begin);
+  describe(a, m.step_floor);
 }
 template <class A>
 void describe(A& a, PuppetModel& m) {

@@ -11,6 +11,7 @@
 #include <puppetry/detail/header_only.hpp>
 #include <puppetry/recognition/feature_window.hpp>
 #include <puppetry/recognition/heading_features.hpp>
+#include <puppetry/recognition/step_evidence.hpp>
 #include <puppetry/recognition/motion_database.hpp>
 
 #include <Eigen/Core>
@@ -114,6 +115,15 @@ struct RecogniserConfig {
   /// legs idle 44.7 -> 60.1 %, CMU --hybrid 60 82.3 -> 83.3 %; but the clip database in tracker
   /// space (--tracker-space) walks -> MC walk 75.8 -> 64.4 %, hence not the default.
   bool limb_cost = false;
+  /// Step evidence (issue 12, opt-in, 0 = off): a motion cannot explain a window whose legs step
+  /// less than most of its own training windows do. Per motion, its floor is this quantile of
+  /// step_speed() (step_evidence.hpp: how fast the knees and the feet move against each other)
+  /// over its training windows; a window whose step speed is below a motion's floor is not
+  /// explained by that motion (explain() fails for it) and the hypotheses do not vote for it.
+  /// Motions that do not step (idle, jumps) have floors near 0 and are never excluded; a standing
+  /// performer's sway or a tracker's whole-body jitter moves both legs together and does not
+  /// count as steps, so a waving performer's legs cannot be explained as running.
+  double step_quantile = 0.0;
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
   /// both arms with the head.
@@ -153,6 +163,7 @@ struct RecogniserConfig {
     if (search_every < 1) throw Error("RecogniserConfig: search_every must be >= 1");
     if (!(root_weight >= 0) || !std::isfinite(root_weight)) throw Error("RecogniserConfig: root_weight must be >= 0");
     if (!(travel_weight >= 0) || !std::isfinite(travel_weight)) throw Error("RecogniserConfig: travel_weight must be >= 0");
+    if (!(step_quantile >= 0 && step_quantile <= 0.5)) throw Error("RecogniserConfig: step_quantile must be in [0, 0.5]");
     if (part_pool < 0 || part_pool > 256) throw Error("RecogniserConfig: part_pool must be in 0..256");
     if (part_subwindows < 1 || part_subwindows > 8) throw Error("RecogniserConfig: part_subwindows must be in 1..8");
     if (hypotheses.empty() || hypotheses.front() != 0u) throw Error("RecogniserConfig: hypotheses must start with the empty set (the whole-body vote)");
@@ -182,6 +193,9 @@ struct RecogniserModel {
   std::vector<float> time;
   std::vector<int> class_begin, class_end;  ///< column range of each motion in Y / Z
   std::vector<double> vote_weight;          ///< per motion
+  /// Per motion, the step speed (m/s) below which it cannot explain a window (config.step_quantile;
+  /// empty when that is 0).
+  std::vector<double> step_floor;
   Eigen::MatrixXd threshold;                ///< motions x kBodyPartCount (squared distance, or ratio with local_scale): HC
   Eigen::MatrixXd dm_threshold;             ///< the same at dm_percentile: parts beyond it count towards DM
   Eigen::MatrixXd local;                    ///< kBodyPartCount x n: each window's local part scale (local_scale)
@@ -703,6 +717,20 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
         M.dm_threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.dm_percentile);
       }
   }
+  // step evidence: per motion, the step_quantile quantile of its training windows' step speed
+  if (cfg.step_quantile > 0) {
+    M.step_floor.assign(static_cast<std::size_t>(I), 0.0);
+    for (int c = 0; c < I; ++c) {
+      std::vector<double> v;
+      for (int i = M.class_begin[c]; i < M.class_end[c]; ++i) {
+        const WindowInfo& wi = db.windows[static_cast<std::size_t>(M.db_window[i])];
+        const DatabaseClip& clip = db.clips[static_cast<std::size_t>(wi.clip)];
+        v.push_back(step_speed([&](int t) -> const TrackerFrame& { return clip.frames[static_cast<std::size_t>(wi.first + t)]; },
+                               wi.last - wi.first + 1, db.rate));
+      }
+      if (!v.empty()) M.step_floor[static_cast<std::size_t>(c)] = detail::quantile(v, cfg.step_quantile);
+    }
+  }
   // the search features with each body part's dims contiguous (the hypothesis vote)
   M.zv_perm.resize(static_cast<std::size_t>(D));
   std::iota(M.zv_perm.begin(), M.zv_perm.end(), 0);
@@ -764,6 +792,10 @@ class Recogniser {
     last_good_.fill(Eigen::Vector3d::Zero());
     ever_good_.fill(false);
     cost_unit_ = explanation_units(*model_);
+    // the motion with the lowest step floor (the stillest: idle) is never excluded by the step
+    // evidence: a window stiller than every motion's windows still has a motion to match
+    const auto& sf = model_->step_floor;
+    still_motion_ = sf.empty() ? -1 : static_cast<int>(std::min_element(sf.begin(), sf.end()) - sf.begin());
   }
 
   const RecogniserModel& model() const { return *model_; }
@@ -816,6 +848,8 @@ class Recogniser {
                                                 [&](int i) -> const TrackerFrame& { return window_[i]; }, window_.size(), model_->rate, raw_.data());
     }
     if (!have_search) model_->features.compute(window_, model_->rate, raw_.data());
+    if (!model_->step_floor.empty())
+      step_ = step_speed([&](int i) -> const TrackerFrame& { return window_[i]; }, window_.size(), model_->rate);
     recognise(raw_.data(), rawp_.data(), intention_);
     return intention_;
   }
@@ -826,6 +860,8 @@ class Recogniser {
   /// allocation. push() computes both from the window.
   void recognise(const double* raw, const double* part_raw, Intention& out) {
     const RecogniserModel& M = *model_;
+    window_step_ = step_;  // step evidence of push()'s window; unknown (no check) when called directly
+    step_ = std::numeric_limits<double>::quiet_NaN();
     out = Intention{};
     if (M.separate_part_features() && !part_raw)
       throw Error("Recogniser::recognise: the model compares body parts over their own features (part_subwindows " +
@@ -872,6 +908,12 @@ class Recogniser {
     // too, and the hypotheses are skipped (exact, not an approximation).
     // skipped (mc_skip_cost) when that motion leaves no part out at a cost <= mc_skip_cost
     const bool skip = best >= 0 && (best_cost <= M.config.switch_margin || (best_parts == 0 && best_cost <= M.config.mc_skip_cost));
+    // step evidence (step_quantile): where the whole body is not explained that well, the legs
+    // must step as the motion's windows do, else the motion does not explain the window
+    if (!skip && best >= 0 && !steps_enough(best)) {
+      best = -1;
+      best_cost = std::numeric_limits<double>::infinity();
+    }
     if (H > 1 && !skip) {
       // each motion's P nearest windows (the same query: BruteForceSearch reuses its scores)
       for (int c = 0; c < I; ++c)
@@ -885,7 +927,7 @@ class Recogniser {
       const int D = M.space.in_dims;
       for (int r = 0; r < D; ++r) zv_[static_cast<std::size_t>(r)] = z_[static_cast<std::size_t>(M.zv_perm[static_cast<std::size_t>(r)])];
       for (int c = 0; c < I; ++c)
-        for (int a = 0; a < std::min(V, pool_n_[static_cast<std::size_t>(c)]); ++a, ++slots)
+        for (int a = 0; a < (steps_enough(c) ? std::min(V, pool_n_[static_cast<std::size_t>(c)]) : 0); ++a, ++slots)
           slot_i_[static_cast<std::size_t>(slots)] = pool_i_[static_cast<std::size_t>(c * P + a)];
       // slot_pd_ is part-major (part p of slot s at p * S + s): kSlotGroup slots at a time, each
       // part's sum in row order per slot (the same float sums as one slot at a time), the slots'
@@ -929,7 +971,7 @@ class Recogniser {
       }
       double cost;
       BodyPartMask parts;
-      if (other >= 0 && pool_n_[static_cast<std::size_t>(other)] > 0 && explain(other, 1, cost, parts)) {
+      if (other >= 0 && pool_n_[static_cast<std::size_t>(other)] > 0 && steps_enough(other) && explain(other, 1, cost, parts)) {
         if (best >= 0) cost += M.config.switch_margin;  // the whole-body vote's motion is the prior
         if (cost < best_cost) {
           const int pc = M.pool_size();
@@ -1039,6 +1081,12 @@ class Recogniser {
       cost += (parts & (1u << p)) ? M.config.part_penalty : part_distance_[p] / std::max(1e-30, M.threshold(motion, p));
     return true;
   }
+  /// Step evidence (RecogniserConfig::step_quantile): false when the window's legs step less than
+  /// the motion's floor (unknown step speed or no floors: true).
+  bool steps_enough(int motion) const {
+    const auto& f = model_->step_floor;
+    return f.empty() || motion == still_motion_ || !(window_step_ >= 0) || window_step_ >= f[static_cast<std::size_t>(motion)];
+  }
   /// Per motion and body part, the unit of explain()'s cost with limb_cost: sqrt(HC threshold x
   /// the median over motions of that part's HC threshold) (motions x kBodyPartCount). Offline.
   static std::vector<double> explanation_units(const RecogniserModel& M) {
@@ -1091,6 +1139,9 @@ class Recogniser {
   std::vector<float> zp_, zp_tmp_;
   std::vector<double> votes_;
   std::vector<double> cost_unit_;  // explain()'s per motion and part unit (explanation_units)
+  double step_ = std::numeric_limits<double>::quiet_NaN();         // push()'s window step speed, for recognise()
+  double window_step_ = std::numeric_limits<double>::quiet_NaN();  // the one recognise() uses (steps_enough)
+  int still_motion_ = -1;  // the motion with the lowest step floor (never excluded)
   double part_distance_[kBodyPartCount] = {};
   double best_distance_[kBodyPartCount] = {};
   Intention intention_;
