@@ -70,6 +70,11 @@ void print(const performer::KinectScores& s) {
   row("walking -> DM or HC", s.walk_dmhc, "< 10 %");
   row("jogging -> DM or HC", s.jog_dmhc, "< 10 %");
   row("other motions (bend, kick, clap, ...) -> DM/HC", s.other_dmhc, "(higher is better)");
+  std::printf("  standing arm waves after 1.2 s, legs idle, per action:\n");
+  for (const auto& [a, c] : s.legs_idle_by_action) {
+    const std::string name = "    " + a;
+    row(name.c_str(), c.data(), "");
+  }
   std::printf("  per action of the motions outside the database (waves: active windows), DM or HC:\n");
   for (const auto& [a, c] : s.other_by_action) {
     const std::string name = "    " + a;

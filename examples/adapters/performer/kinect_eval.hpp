@@ -20,7 +20,6 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
@@ -85,6 +84,8 @@ struct KinectScores {
   /// other_dmhc per action of the MIMICRY row (bend, forward_kick, sitDown, ...), and the waves'
   /// DM-or-HC share (any part, for comparison with the other actions) per wave action.
   std::map<std::string, std::array<Count, 2>> other_by_action;
+  /// wave_legs_idle per wave action (waveHands, high_arm_wave, horizontal_arm_wave).
+  std::map<std::string, std::array<Count, 2>> legs_idle_by_action;
   /// Diagnostics (raw): recognised motion per category (jog, walk, standing, wave, other), last = DM;
   /// and how often each body part is performer-driven in HC.
   long motion_hist[5][10] = {};
@@ -106,6 +107,8 @@ struct KinectScores {
     }
     for (const auto& [a, c] : o.other_by_action)
       for (int f = 0; f < 2; ++f) other_by_action[a][static_cast<std::size_t>(f)] += c[static_cast<std::size_t>(f)];
+    for (const auto& [a, c] : o.legs_idle_by_action)
+      for (int f = 0; f < 2; ++f) legs_idle_by_action[a][static_cast<std::size_t>(f)] += c[static_cast<std::size_t>(f)];
     return *this;
   }
 };
@@ -201,7 +204,6 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
     auto model = std::make_shared<RecogniserModel>(train_recogniser(db, train, opt.config));
     if ((opt.examples || opt.tracker_model) && opt.performer_thresholds)
       calibrate_performer_thresholds(*model, db, perf, opt.threshold_percentile, opt.threshold_slack);
-    if (std::getenv("K4_FLOORS")) { std::fprintf(stderr, "floors %s:", subject.c_str()); for (double f : model->step_floor) std::fprintf(stderr, " %.3f", f); std::fprintf(stderr, "\n"); }
     Recogniser<> rec(model);
     KinectScores sc;
     for (const auto& r : set.recordings) {
@@ -283,7 +285,10 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
             sc.walk_dmhc[f].add(dmhc);
           } else if (is_wave(c)) {
             if (c != "other:two_hand_wave" && (k - row_first[row0]) >= 1.2 * set.rate - 1e-9)
+            {
               sc.wave_legs_idle[f].add(it.mode == Mode::DM || it.motion == idle_m);
+              sc.legs_idle_by_action[c.substr(6)][static_cast<std::size_t>(f)].add(it.mode == Mode::DM || it.motion == idle_m);
+            }
             if (!active) continue;
             const BodyPartMask arms = wave_arms[row0];
             sc.wave_arm[f].add(it.mode == Mode::DM || (it.mode == Mode::HC && (it.user_parts & arms) == arms));

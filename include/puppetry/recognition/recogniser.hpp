@@ -115,14 +115,18 @@ struct RecogniserConfig {
   /// legs idle 44.7 -> 60.1 %, CMU --hybrid 60 82.3 -> 83.3 %; but the clip database in tracker
   /// space (--tracker-space) walks -> MC walk 75.8 -> 64.4 %, hence not the default.
   bool limb_cost = false;
-  /// Step evidence (issue 12, opt-in, 0 = off): a motion cannot explain a window whose legs step
-  /// less than most of its own training windows do. Per motion, its floor is this quantile of
-  /// step_speed() (step_evidence.hpp: how fast the knees and the feet move against each other)
-  /// over its training windows; a window whose step speed is below a motion's floor is not
-  /// explained by that motion (explain() fails for it) and the hypotheses do not vote for it.
-  /// Motions that do not step (idle, jumps) have floors near 0 and are never excluded; a standing
-  /// performer's sway or a tracker's whole-body jitter moves both legs together and does not
-  /// count as steps, so a waving performer's legs cannot be explained as running.
+  /// Step evidence (issue 12, opt-in, 0 = off; step_evidence.hpp): waving arms look like running
+  /// arms, so a motion that hands an arm to the performer must be confirmed by the legs. Per
+  /// motion, its floor is this quantile of step_speed() (how fast the knees and the feet move
+  /// against each other) over its training windows; the stillest motion (the lowest median step
+  /// speed: idle) has none. Where the hypotheses are voted (the whole body is not explained at a
+  /// cost <= mc_skip_cost), a window that steps less than a motion's floor and whose root does
+  /// not travel (HeadingFeatures' travel block 0) (a) is not explained by that motion when its
+  /// explanation hands an arm to the performer, and (b) gets no vote for it from the hypotheses.
+  /// A standing sway or a tracker's whole-body jitter moves both legs together and is no step.
+  /// Measured (docs/performer-space.md; 0.25 chosen on those evaluations): Kinect LOSO with
+  /// examples, standing waves -> legs idle 44.7 -> 93.3 %, waves 79.7 -> 80.5 %, jogging 87.6 ->
+  /// 87.5 % (one window), hence not the default.
   double step_quantile = 0.0;
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
@@ -717,9 +721,12 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
         M.dm_threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.dm_percentile);
       }
   }
-  // step evidence: per motion, the step_quantile quantile of its training windows' step speed
+  // step evidence: per motion, the step_quantile quantile of its training windows' step speed;
+  // the stillest motion (the lowest median step speed: idle) gets 0 (never excluded)
   if (cfg.step_quantile > 0) {
     M.step_floor.assign(static_cast<std::size_t>(I), 0.0);
+    int still = -1;
+    double still_median = 0;
     for (int c = 0; c < I; ++c) {
       std::vector<double> v;
       for (int i = M.class_begin[c]; i < M.class_end[c]; ++i) {
@@ -728,8 +735,12 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
         v.push_back(step_speed([&](int t) -> const TrackerFrame& { return clip.frames[static_cast<std::size_t>(wi.first + t)]; },
                                wi.last - wi.first + 1, db.rate));
       }
-      if (!v.empty()) M.step_floor[static_cast<std::size_t>(c)] = detail::quantile(v, cfg.step_quantile);
+      if (v.empty()) continue;
+      M.step_floor[static_cast<std::size_t>(c)] = detail::quantile(v, cfg.step_quantile);
+      const double med = detail::quantile(v, 0.5);
+      if (still < 0 || med < still_median) { still = c; still_median = med; }
     }
+    if (still >= 0) M.step_floor[static_cast<std::size_t>(still)] = 0.0;
   }
   // the search features with each body part's dims contiguous (the hypothesis vote)
   M.zv_perm.resize(static_cast<std::size_t>(D));
@@ -792,10 +803,6 @@ class Recogniser {
     last_good_.fill(Eigen::Vector3d::Zero());
     ever_good_.fill(false);
     cost_unit_ = explanation_units(*model_);
-    // the motion with the lowest step floor (the stillest: idle) is never excluded by the step
-    // evidence: a window stiller than every motion's windows still has a motion to match
-    const auto& sf = model_->step_floor;
-    still_motion_ = sf.empty() ? -1 : static_cast<int>(std::min_element(sf.begin(), sf.end()) - sf.begin());
   }
 
   const RecogniserModel& model() const { return *model_; }
@@ -862,6 +869,10 @@ class Recogniser {
     const RecogniserModel& M = *model_;
     window_step_ = step_;  // step evidence of push()'s window; unknown (no check) when called directly
     step_ = std::numeric_limits<double>::quiet_NaN();
+    // a window whose root travels (beyond HeadingFeatures' dead zone) steps whatever its legs do
+    window_travels_ = false;
+    if (!M.step_floor.empty())
+      for (int c = 0; c < M.features.parts; ++c) window_travels_ = window_travels_ || raw[M.features.dims() - 1 - c] > 0;
     out = Intention{};
     if (M.separate_part_features() && !part_raw)
       throw Error("Recogniser::recognise: the model compares body parts over their own features (part_subwindows " +
@@ -908,9 +919,9 @@ class Recogniser {
     // too, and the hypotheses are skipped (exact, not an approximation).
     // skipped (mc_skip_cost) when that motion leaves no part out at a cost <= mc_skip_cost
     const bool skip = best >= 0 && (best_cost <= M.config.switch_margin || (best_parts == 0 && best_cost <= M.config.mc_skip_cost));
-    // step evidence (step_quantile): where the whole body is not explained that well, the legs
-    // must step as the motion's windows do, else the motion does not explain the window
-    if (!skip && best >= 0 && !steps_enough(best)) {
+    // step evidence (step_quantile): where the whole body is not explained that well and the
+    // explanation hands an arm to the performer, the legs must step as the motion's windows do
+    if (!skip && best >= 0 && hands_an_arm(best_parts) && !steps_enough(best)) {
       best = -1;
       best_cost = std::numeric_limits<double>::infinity();
     }
@@ -971,7 +982,8 @@ class Recogniser {
       }
       double cost;
       BodyPartMask parts;
-      if (other >= 0 && pool_n_[static_cast<std::size_t>(other)] > 0 && steps_enough(other) && explain(other, 1, cost, parts)) {
+      if (other >= 0 && pool_n_[static_cast<std::size_t>(other)] > 0 && explain(other, 1, cost, parts) &&
+          (!hands_an_arm(parts) || steps_enough(other))) {
         if (best >= 0) cost += M.config.switch_margin;  // the whole-body vote's motion is the prior
         if (cost < best_cost) {
           const int pc = M.pool_size();
@@ -1012,6 +1024,9 @@ class Recogniser {
     out.mode = out_parts ? Mode::HC : Mode::MC;
     out.combination = -1;  // the default recogniser has no CombinationTable (intention.hpp)
   }
+
+  /// Step speed of the window push() recognised last (NaN unless the model has step floors).
+  double step_speed_of_window() const { return window_step_; }
 
   /// Per-part squared distances of the last recognised window (diagnostics).
   const double* part_distances() const { return part_distance_; }
@@ -1083,9 +1098,11 @@ class Recogniser {
   }
   /// Step evidence (RecogniserConfig::step_quantile): false when the window's legs step less than
   /// the motion's floor (unknown step speed or no floors: true).
+  /// True when an explanation hands an arm to the performer (the step evidence applies there).
+  static bool hands_an_arm(BodyPartMask parts) { return (parts & ((1u << kBodyLeftArm) | (1u << kBodyRightArm))) != 0; }
   bool steps_enough(int motion) const {
     const auto& f = model_->step_floor;
-    return f.empty() || motion == still_motion_ || !(window_step_ >= 0) || window_step_ >= f[static_cast<std::size_t>(motion)];
+    return f.empty() || window_travels_ || !(window_step_ >= 0) || window_step_ >= f[static_cast<std::size_t>(motion)];
   }
   /// Per motion and body part, the unit of explain()'s cost with limb_cost: sqrt(HC threshold x
   /// the median over motions of that part's HC threshold) (motions x kBodyPartCount). Offline.
@@ -1141,7 +1158,7 @@ class Recogniser {
   std::vector<double> cost_unit_;  // explain()'s per motion and part unit (explanation_units)
   double step_ = std::numeric_limits<double>::quiet_NaN();         // push()'s window step speed, for recognise()
   double window_step_ = std::numeric_limits<double>::quiet_NaN();  // the one recognise() uses (steps_enough)
-  int still_motion_ = -1;  // the motion with the lowest step floor (never excluded)
+  bool window_travels_ = false;  // the window's root travels (HeadingFeatures' travel block > 0)
   double part_distance_[kBodyPartCount] = {};
   double best_distance_[kBodyPartCount] = {};
   Intention intention_;
