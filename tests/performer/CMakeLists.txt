@@ -1,7 +1,7 @@
 # Performer space (issue 8): calibration, stabiliser, performer examples, per-part hysteresis, and
 # the leave-one-Kinect-subject-out targets on the real recordings (skipped without them).
 set(_perf_libs)
-set(_perf_sources test_performer.cpp test_tracker_space.cpp)
+set(_perf_sources test_performer.cpp test_tracker_space.cpp test_step_evidence.cpp)
 if(TARGET puppetry::json)
   list(APPEND _perf_sources test_teach_recording.cpp)
   list(APPEND _perf_libs puppetry::json)
