@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
       else if (o == "--switch-margin") opt.config.switch_margin = parse_double(o, val());
       else if (o == "--mc-skip-cost") opt.config.mc_skip_cost = parse_double(o, val());
       else if (o == "--limb-cost") opt.config.limb_cost = true;
-      else if (o == "--step-quantile") opt.config.step_quantile = num(o, val());
+      else if (o == "--step-quantile") opt.config.step_quantile = parse_double(o, val());
       else if (o == "--hypothesis-table") {  // comma-separated part masks (bits: head torso larm rarm lleg rleg)
         opt.config.hypotheses.clear();
         std::stringstream ss(val());
