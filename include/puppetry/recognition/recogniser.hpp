@@ -119,14 +119,16 @@ struct RecogniserConfig {
   /// arms, so a motion that hands an arm to the performer must be confirmed by the legs. Per
   /// motion, its floor is this quantile of step_speed() (how fast the knees and the feet move
   /// against each other) over its training windows; the stillest motion (the lowest median step
-  /// speed: idle) has none. Where the hypotheses are voted (the whole body is not explained at a
-  /// cost <= mc_skip_cost), a window that steps less than a motion's floor and whose root does
-  /// not travel (HeadingFeatures' travel block 0) (a) is not explained by that motion when its
-  /// explanation hands an arm to the performer, and (b) gets no vote for it from the hypotheses.
-  /// A standing sway or a tracker's whole-body jitter moves both legs together and is no step.
-  /// Measured (docs/performer-space.md; 0.25 chosen on those evaluations): Kinect LOSO with
-  /// examples, standing waves -> legs idle 44.7 -> 93.3 %, waves 79.7 -> 80.5 %, jogging 87.6 ->
-  /// 87.5 % (one window), hence not the default.
+  /// speed: idle) has none. The rule applies where the hypotheses are voted (the whole body is
+  /// not explained at a cost <= mc_skip_cost), the whole-body vote's explanation hands an arm to
+  /// the performer (or fails) and the window's root does not travel (HeadingFeatures' travel
+  /// block 0). There, a motion whose floor the window's step speed is under (a) is not accepted
+  /// as an explanation that hands an arm to the performer and (b) gets no vote from the other
+  /// hypotheses. A standing sway or a tracker's whole-body jitter moves both legs together and is
+  /// no step. Measured (docs/performer-space.md; 0.35 and the gate chosen on those evaluations):
+  /// Kinect LOSO with examples, standing waves -> legs idle 44.7 -> 91.6 %, waves 79.7 -> 81.3 %,
+  /// jogging, walks, standing unchanged; --tracker-space standing idle 88.5 -> 88.0 %; not the
+  /// default (the demo was not measured with it).
   double step_quantile = 0.0;
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
@@ -921,6 +923,7 @@ class Recogniser {
     const bool skip = best >= 0 && (best_cost <= M.config.switch_margin || (best_parts == 0 && best_cost <= M.config.mc_skip_cost));
     // step evidence (step_quantile): where the whole body is not explained that well and the
     // explanation hands an arm to the performer, the legs must step as the motion's windows do
+    step_gate_ = best < 0 || hands_an_arm(best_parts);
     if (!skip && best >= 0 && hands_an_arm(best_parts) && !steps_enough(best)) {
       best = -1;
       best_cost = std::numeric_limits<double>::infinity();
@@ -1102,7 +1105,7 @@ class Recogniser {
   static bool hands_an_arm(BodyPartMask parts) { return (parts & ((1u << kBodyLeftArm) | (1u << kBodyRightArm))) != 0; }
   bool steps_enough(int motion) const {
     const auto& f = model_->step_floor;
-    return f.empty() || window_travels_ || !(window_step_ >= 0) || window_step_ >= f[static_cast<std::size_t>(motion)];
+    return f.empty() || !step_gate_ || window_travels_ || !(window_step_ >= 0) || window_step_ >= f[static_cast<std::size_t>(motion)];
   }
   /// Per motion and body part, the unit of explain()'s cost with limb_cost: sqrt(HC threshold x
   /// the median over motions of that part's HC threshold) (motions x kBodyPartCount). Offline.
@@ -1159,6 +1162,7 @@ class Recogniser {
   double step_ = std::numeric_limits<double>::quiet_NaN();         // push()'s window step speed, for recognise()
   double window_step_ = std::numeric_limits<double>::quiet_NaN();  // the one recognise() uses (steps_enough)
   bool window_travels_ = false;  // the window's root travels (HeadingFeatures' travel block > 0)
+  bool step_gate_ = true;  // the whole-body vote's explanation hands an arm to the performer (or fails)
   double part_distance_[kBodyPartCount] = {};
   double best_distance_[kBodyPartCount] = {};
   Intention intention_;
