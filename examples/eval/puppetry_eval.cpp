@@ -45,6 +45,7 @@ const char* kUsage =
     "    part rule: --part-subwindows N [5] --part-pool N [32] (--percentile [0.75]);\n"
     "    vote: --hypotheses default|none [default: the part-hypothesis table] --vote-pool N [16] --part-penalty B [1] --switch-margin X [0.5] --mc-skip-cost X [1]\n"
     "          --limb-cost (explanation cost over the limbs in a unit shared by the motions: RecogniserConfig::limb_cost)\n"
+    "          --contrast-thresholds [--contrast-miss S --contrast-low Q --contrast-high Q] (HC thresholds against spliced parts: RecogniserConfig::contrast_thresholds)\n"
     "      --hypothesis-table M,M,... (part masks, bit 0 head .. 5 right leg; first 0)\n"
     "    --whole-window-parts: the first release's rule (1, 0, 0.90), as on the performer path\n"
     "  --stream             stream every clip through Recogniser::push + IntentionFilter (subject held out)\n"
@@ -238,6 +239,10 @@ int main(int argc, char** argv) {
       else if (o == "--switch-margin") opt.config.switch_margin = parse_double(o, val());
       else if (o == "--mc-skip-cost") opt.config.mc_skip_cost = parse_double(o, val());
       else if (o == "--limb-cost") opt.config.limb_cost = true;
+      else if (o == "--contrast-thresholds") opt.config.contrast_thresholds = true;
+      else if (o == "--contrast-miss") { opt.config.contrast_miss = parse_double(o, val()); opt.config.contrast_thresholds = true; }
+      else if (o == "--contrast-low") { opt.config.contrast_low = parse_double(o, val()); opt.config.contrast_thresholds = true; }
+      else if (o == "--contrast-high") { opt.config.contrast_high = parse_double(o, val()); opt.config.contrast_thresholds = true; }
       else if (o == "--hypothesis-table") {  // comma-separated part masks (bits: head torso larm rarm lleg rleg)
         opt.config.hypotheses.clear();
         std::stringstream ss(val());

@@ -219,12 +219,18 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
       auto rm = std::make_shared<RecogniserModel>(*built->recogniser_model);
       rm->config.limb_cost = !rm->config.limb_cost;
       rm->config.mc_skip_cost += 0.5;
+      rm->config.contrast_thresholds = !rm->config.contrast_thresholds;
+      rm->config.contrast_miss = 0.03;
+      rm->config.contrast_low = 0.25;
       edited.recogniser_model = rm;
       const std::string edited_file = (dir / "edited.puppet").string();
       save_puppet_model(edited, edited_file);
       const auto back = load_puppet_model(edited_file);
       CHECK(back->recogniser_model->config.limb_cost == rm->config.limb_cost);
       CHECK(back->recogniser_model->config.mc_skip_cost == rm->config.mc_skip_cost);
+      CHECK(back->recogniser_model->config.contrast_thresholds == rm->config.contrast_thresholds);  // version 5
+      CHECK(back->recogniser_model->config.contrast_miss == rm->config.contrast_miss);
+      CHECK(back->recogniser_model->config.contrast_low == rm->config.contrast_low);
     }
     const Performer perf = demo_performer();
     auto run = [&](const PuppetModel& m) {

@@ -26,7 +26,7 @@
 
 namespace puppetry {
 
-inline constexpr std::uint32_t kPuppetModelVersion = 4;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost; 4: limb_cost
+inline constexpr std::uint32_t kPuppetModelVersion = 5;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost; 4: limb_cost; 5: contrast_thresholds
 
 namespace model_io {
 
@@ -151,6 +151,7 @@ void describe(A& a, RecogniserConfig& c) {
   describe(a, c.part_subwindows), describe(a, c.hypotheses), describe(a, c.vote_pool), describe(a, c.part_penalty);
   describe(a, c.switch_margin);
   describe(a, c.mc_skip_cost), describe(a, c.limb_cost);
+  describe(a, c.contrast_thresholds), describe(a, c.contrast_miss), describe(a, c.contrast_low), describe(a, c.contrast_high);
 }
 template <class A>
 void describe(A& a, RecogniserModel& m) {

@@ -114,6 +114,16 @@ struct RecogniserConfig {
   /// legs idle 44.7 -> 60.1 %, CMU --hybrid 60 82.3 -> 83.3 %; but the clip database in tracker
   /// space (--tracker-space) walks -> MC walk 75.8 -> 64.4 %, hence not the default.
   bool limb_cost = false;
+  /// HC thresholds set against spliced parts (issue 12, opt-in, off by default): per motion and
+  /// part, the calibration windows (the `percentile` quantile's samples) are also scored with that
+  /// part's features taken from two windows of another motion family (the name before '_': idle,
+  /// walk, run, jump); threshold = the `contrast_miss` quantile of those spliced distances (a
+  /// share contrast_miss of spliced parts stays inside), kept within the genuine distances'
+  /// quantiles [contrast_low, contrast_high]. The `percentile` quantile when off.
+  bool contrast_thresholds = false;
+  double contrast_miss = 0.1;  ///< share of spliced parts the threshold may leave inside
+  double contrast_low = 0.5;   ///< lowest quantile of the genuine distances the threshold may take
+  double contrast_high = 0.75; ///< highest
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
   /// both arms with the head.
@@ -163,6 +173,9 @@ struct RecogniserConfig {
     if (!(part_penalty >= 0) || !std::isfinite(part_penalty)) throw Error("RecogniserConfig: part_penalty must be >= 0");
     if (!(switch_margin >= 0) || !std::isfinite(switch_margin)) throw Error("RecogniserConfig: switch_margin must be >= 0");
     if (!(mc_skip_cost >= 0)) throw Error("RecogniserConfig: mc_skip_cost must be >= 0");
+    if (!(contrast_miss >= 0 && contrast_miss <= 1)) throw Error("RecogniserConfig: contrast_miss must be in [0, 1]");
+    if (!(contrast_low > 0 && contrast_low <= contrast_high && contrast_high <= 1))
+      throw Error("RecogniserConfig: contrast_low / contrast_high must satisfy 0 < low <= high <= 1");
   }
 };
 
@@ -517,6 +530,57 @@ inline double quantile(std::vector<double>& v, double q) {
   const std::size_t b = std::min(v.size() - 1, a + 1);
   return v[a] + (pos - a) * (v[b] - v[a]);
 }
+/// RecogniserConfig::contrast_thresholds: the `miss` quantile of the spliced parts' distances
+/// (so that a share `miss` of them stays inside), kept within the genuine distances' quantiles
+/// [low, high]. Sorts both. Offline.
+inline double contrast_threshold(std::vector<double>& genuine, std::vector<double>& spliced, double miss, double low, double high) {
+  const double lo = quantile(genuine, low), hi = quantile(genuine, high);
+  return std::max(lo, std::min(hi, quantile(spliced, miss)));
+}
+}  // namespace detail
+
+namespace detail {
+/// RecogniserConfig::contrast_thresholds: for calibration window i of M (its candidates
+/// cand[0..n), ascending whole-window distance) and each body part p, two windows of another
+/// motion family (drawn with the LCG `lcg`) lend it their part p: the distance of that spliced
+/// part to the part rule's candidates (those nearest over the other parts, unchanged by the
+/// splice), appended to spliced[p]. Offline.
+inline void contrast_samples(const RecogniserModel& M, int i, const int* cand, int n, const std::vector<std::string>& family,
+                             std::uint32_t& lcg, std::vector<double>& pd, std::vector<std::vector<double>>& spliced) {
+  const int K = std::min(n, M.config.part_candidates);
+  const bool by_rest = M.config.part_pool > 0 && n > K;
+  const float* z = M.part_z(i);
+  pd.assign(static_cast<std::size_t>(n * kBodyPartCount), 0.0);
+  for (int a = 0; a < n; ++a)
+    for (int p = 0; p < kBodyPartCount; ++p) pd[static_cast<std::size_t>(a * kBodyPartCount + p)] = M.part_distance(p, z, cand[a]);
+  const std::string& own = family[static_cast<std::size_t>(M.label[static_cast<std::size_t>(i)])];
+  std::vector<std::pair<double, int>> rest(static_cast<std::size_t>(n));
+  for (int p = 0; p < kBodyPartCount; ++p) {
+    // the part rule's candidates for part p: the K nearest over the other parts (else the first K)
+    for (int a = 0; a < n; ++a) {
+      double t = 0;
+      for (int q = 0; q < kBodyPartCount; ++q)
+        if (q != p) t += pd[static_cast<std::size_t>(a * kBodyPartCount + q)];
+      rest[static_cast<std::size_t>(a)] = {by_rest ? t : double(a), a};
+    }
+    std::partial_sort(rest.begin(), rest.begin() + K, rest.end());
+    for (int draw = 0; draw < 2; ++draw) {
+      int j = -1;
+      for (int tries = 0; tries < 64 && j < 0; ++tries) {
+        lcg = lcg * 1664525u + 1013904223u;
+        const int x = static_cast<int>((lcg >> 8) % static_cast<std::uint32_t>(M.size()));
+        if (family[static_cast<std::size_t>(M.label[static_cast<std::size_t>(x)])] != own) j = x;
+      }
+      if (j < 0) break;
+      // the spliced window's part p is window j's (the part features are root-relative in the
+      // heading frame: a part spliced that way carries its features along)
+      const float* zj = M.part_z(j);
+      double best = std::numeric_limits<double>::infinity();
+      for (int q = 0; q < K; ++q) best = std::min(best, M.part_distance(p, zj, cand[rest[static_cast<std::size_t>(q)].second]));
+      spliced[static_cast<std::size_t>(p)].push_back(best);
+    }
+  }
+}
 }  // namespace detail
 
 /// Trains the default recogniser on the windows `train` of `db` (labels >= 0 only; others are
@@ -632,9 +696,17 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
   std::vector<float> cand_d(static_cast<std::size_t>(pool));
   std::vector<double> scratch(static_cast<std::size_t>(pool * (kBodyPartCount + 2)));
   double pdist[kBodyPartCount];
+  // contrast_thresholds: each motion's family (the name before '_') and a fixed-seed LCG for the
+  // spliced parts' donor windows
+  const bool contrast = cfg.contrast_thresholds && !cfg.local_scale;
+  std::vector<std::string> family(static_cast<std::size_t>(I));
+  for (int c = 0; c < I; ++c) family[c] = db.motions[c].substr(0, db.motions[c].find('_'));
+  std::uint32_t lcg = 12345u;
+  std::vector<double> contrast_pd;
   for (int c = 0; c < I; ++c) {
     const int b = M.class_begin[c], e = M.class_end[c];
     if (e <= b) continue;
+    std::vector<std::vector<double>> spliced(kBodyPartCount);  // contrast: distances of spliced parts
     std::vector<int> subjects_c, clips_c;
     for (int i = b; i < e; ++i) {
       if (std::find(subjects_c.begin(), subjects_c.end(), subj[i]) == subjects_c.end()) subjects_c.push_back(subj[i]);
@@ -679,6 +751,7 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
         M.local(p, i) = pdist[p];
         if (!cfg.local_scale && (i - b) % stride == 0) samples[p].push_back(pdist[p]);
       }
+      if (contrast && (i - b) % stride == 0) detail::contrast_samples(M, i, cand_i.data(), found, family, lcg, contrast_pd, spliced);
     }
     if (cfg.local_scale) {
       // local scale of every window: its own cross-subject part distance, floored at the
@@ -699,7 +772,9 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
     }
     for (int p = 0; p < kBodyPartCount; ++p)
       if (!samples[p].empty()) {
-        M.threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.percentile);
+        M.threshold(c, p) = cfg.slack * (contrast && !spliced[p].empty()
+                                             ? detail::contrast_threshold(samples[p], spliced[p], cfg.contrast_miss, cfg.contrast_low, cfg.contrast_high)
+                                             : detail::quantile(samples[p], cfg.percentile));
         M.dm_threshold(c, p) = cfg.slack * detail::quantile(samples[p], cfg.dm_percentile);
       }
   }
