@@ -300,3 +300,46 @@ TEST_CASE("Recogniser: the part-hypothesis vote keeps the legs' motion when both
   CHECK(hc1 >= hc0);
   CHECK(hc1 >= n1 * 4 / 10);
 }
+
+// Issue 12, RecogniserConfig::contrast_thresholds (opt-in): the HC thresholds from spliced parts,
+// kept within the genuine calibration distances' quantiles [contrast_low, contrast_high].
+TEST_CASE("contrast_thresholds: the spliced parts' quantile, clamped to the genuine quantiles", "[eval][recogniser]") {
+  std::vector<double> genuine, spliced;
+  for (int i = 0; i <= 100; ++i) genuine.push_back(i);           // quantile q = 100 q
+  for (int i = 0; i <= 100; ++i) spliced.push_back(40 + 2 * i);  // 40 .. 240
+  CHECK(detail::contrast_threshold(genuine, spliced, 0.1, 0.3, 0.75) == Approx(60));  // inside: the spliced 10 %
+  CHECK(detail::contrast_threshold(genuine, spliced, 0.0, 0.5, 0.75) == Approx(50));  // clamped at the low quantile
+  CHECK(detail::contrast_threshold(genuine, spliced, 0.5, 0.3, 0.75) == Approx(75));  // clamped at the high one
+  RecogniserConfig c;
+  c.contrast_low = 0.8;  // above contrast_high
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("contrast_low"));
+  c = RecogniserConfig{};
+  c.contrast_miss = 1.5;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("contrast_miss"));
+
+  // trained: every HC threshold between the genuine quantiles' (the same calibration samples);
+  // the DM thresholds unchanged
+  auto at = [](double percentile) {
+    RecogniserConfig cfg;
+    cfg.percentile = percentile;
+    return synthetic_model(cfg);
+  };
+  const auto low = at(0.3), high = at(0.99), plain = at(0.75);
+  RecogniserConfig cc;
+  cc.contrast_thresholds = true;
+  cc.contrast_miss = 0.1;
+  cc.contrast_low = 0.3;
+  cc.contrast_high = 0.99;
+  const auto m = synthetic_model(cc);
+  int looser = 0;
+  for (int c2 = 0; c2 < m->motion_count(); ++c2)
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      CHECK(m->threshold(c2, p) >= low->threshold(c2, p) * (1 - 1e-12));
+      CHECK(m->threshold(c2, p) <= high->threshold(c2, p) * (1 + 1e-12));
+      CHECK(m->dm_threshold(c2, p) == plain->dm_threshold(c2, p));
+      if ((cc.hc_parts & (1u << p)) && m->threshold(c2, p) > plain->threshold(c2, p)) ++looser;
+    }
+  // the synthetic motions' limbs differ far more than their subjects do: the spliced limbs' 10 %
+  // quantile lies beyond the genuine 75 % one for some motion and limb
+  CHECK(looser > 0);
+}

@@ -184,6 +184,56 @@ TEST_CASE("real CMU clips: a walk is MC walk, a spliced arm is HC with that arm,
   }
 }
 
+// Issue 12, the spliced-arm lag (docs/latency.md "Spliced arm"): a CMU subject left out of the
+// database (02: an index of the other clips, absolute paths, written to a temporary directory),
+// walking (02_01) with the right arm of a standing clip; from the first frame the recogniser calls
+// anything but DM to the first decided HC walk_forward with exactly right_arm (as
+// `scripts/lag-report.py --first-recognised HC --motion walk_forward --want-parts right_arm`).
+// Two donors: 16_06 (idle to 1.9 s, its elbow bends from ~1.25 s to prepare a jump) and 10_01 (stands
+// still for 3.5 s). Measured (2026-12-18 #4, defaults): 1.20 s and 1.53 s; issue 12 asks <= 0.7 s
+// (not reached: while the donor arm hangs, it is inside walk_forward's right-arm threshold).
+// The floors are over the measured figures with a frame or two of margin.
+TEST_CASE("real CMU clips: lag of the spliced arm's HC, subject left out, two standing donors", "[puppet][cmu][latency]") {
+  const fs::path cmu = puppetry_test::cmu_dir();
+  PUPPETRY_REQUIRE_DATA(cmu, "CMU clips");
+  const fs::path dir = fresh_dir("splice-lag");
+  {
+    std::ifstream in(cmu / "INDEX.tsv");
+    std::ofstream out(dir / "INDEX_no02.tsv");
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n";
+    const std::string abs = fs::absolute(cmu).lexically_normal().string();
+    while (std::getline(in, line)) {
+      const auto a = line.find('\t'), b = line.find('\t', a + 1);
+      if (a == std::string::npos || line.substr(a + 1, b - a - 1) == "02") continue;
+      out << abs << "/" << line << "\n";
+    }
+  }
+  struct Donor {
+    std::string clip;
+    double measured, floor;
+  };
+  for (const Donor& d : {Donor{"16/16_06.amc", 1.20, 1.35}, Donor{"10/10_01.amc", 1.53, 1.70}}) {
+    const fs::path out = dir / fs::path(d.clip).stem();
+    REQUIRE(puppet("--performer-asf " + q(cmu / "02" / "02.asf") + " --performer-amc " + q(cmu / "02" / "02_01.amc") +
+                       " --splice right_arm=" + q(cmu / d.clip) + " --database " + q(dir / "INDEX_no02.tsv") + " --quiet --out " + q(out),
+                   out.string() + ".log") == 0);
+    const auto t = read_json(out / "timeline.json");
+    double t_rec = -1, t_hc = -1;
+    for (const auto& e : t) {
+      if (t_rec < 0 && e["raw_mode"] != "DM") t_rec = e["t"].get<double>();
+      if (t_hc < 0 && e["mode"] == "HC" && e["motion"] == "walk_forward" && e["user_parts"].size() == 1 && e["user_parts"][0] == "right_arm")
+        t_hc = e["t"].get<double>();
+    }
+    REQUIRE(t_rec >= 0);
+    REQUIRE(t_hc >= 0);  // the spliced arm is handed to the performer within the take
+    WARN("donor " << d.clip << ": first recognised " << t_rec << " s, HC walk_forward [right_arm] after " << t_hc - t_rec << " s (measured "
+                  << d.measured << " s; issue 12: <= 0.7 s)");
+    CHECK(t_hc - t_rec <= d.floor);
+  }
+}
+
 TEST_CASE("real Kinect recordings run end to end with finite output (subset)", "[puppet][kinect]") {
   const fs::path k = puppetry_test::kinect_dir();
   PUPPETRY_REQUIRE_DATA(k, "Kinect recordings");

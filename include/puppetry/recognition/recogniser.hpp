@@ -119,11 +119,14 @@ struct RecogniserConfig {
   /// part's features taken from two windows of another motion family (the name before '_': idle,
   /// walk, run, jump); threshold = the `contrast_miss` quantile of those spliced distances (a
   /// share contrast_miss of spliced parts stays inside), kept within the genuine distances'
-  /// quantiles [contrast_low, contrast_high]. The `percentile` quantile when off.
+  /// quantiles [contrast_low, contrast_high]. The `percentile` quantile when off. Measured
+  /// (docs/recognition.md; values chosen on that evaluation): CMU --hybrid 60 82.3 -> 88.2 % HC
+  /// with the part, but HC on genuine subject-LOO windows 21.5 -> 44.3 % and the demo's
+  /// walk-and-wave 95.7 -> 71.0 %, hence not the default.
   bool contrast_thresholds = false;
-  double contrast_miss = 0.1;  ///< share of spliced parts the threshold may leave inside
-  double contrast_low = 0.5;   ///< lowest quantile of the genuine distances the threshold may take
-  double contrast_high = 0.75; ///< highest
+  double contrast_miss = 0.02; ///< share of spliced parts the threshold may leave inside
+  double contrast_low = 0.3;   ///< lowest quantile of the genuine distances the threshold may take
+  double contrast_high = 0.75; ///< highest (the default `percentile`: never looser than it)
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
   /// both arms with the head.
