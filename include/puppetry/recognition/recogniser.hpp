@@ -542,12 +542,22 @@ inline double contrast_threshold(std::vector<double>& genuine, std::vector<doubl
 }
 }  // namespace detail
 
+/// Trains the default recogniser on the windows `train` of `db` (labels >= 0 only; others are
+/// ignored): fits the FeatureSpace, stores the windows sorted by motion, and calibrates the
+/// per-part thresholds (for each calibration window, the per-part distance to the nearest of its
+/// motion's `part_candidates` nearest windows from another subject / clip / window; threshold =
+/// `percentile` quantile x slack). Offline: allocates.
+RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& db, const std::vector<int>& train,
+                                 const RecogniserConfig& cfg);
+
+// Its definition (offline; compiled once in src/train_recogniser.cpp when puppetry::compiled is linked).
+#if PUPPETRY_DEFINE(TRAIN_RECOGNISER)
 namespace detail {
 /// RecogniserConfig::contrast_thresholds: for calibration window i of M (its candidates
 /// cand[0..n), ascending whole-window distance) and each body part p, two windows of another
 /// motion family (drawn with the LCG `lcg`) lend it their part p: the distance of that spliced
 /// part to the part rule's candidates (those nearest over the other parts, unchanged by the
-/// splice), appended to spliced[p]. Offline.
+/// splice), appended to spliced[p]. Offline; defined with train_recogniser, its one user.
 inline void contrast_samples(const RecogniserModel& M, int i, const int* cand, int n, const std::vector<std::string>& family,
                              std::uint32_t& lcg, std::vector<double>& pd, std::vector<std::vector<double>>& spliced) {
   const int K = std::min(n, M.config.part_candidates);
@@ -585,17 +595,6 @@ inline void contrast_samples(const RecogniserModel& M, int i, const int* cand, i
   }
 }
 }  // namespace detail
-
-/// Trains the default recogniser on the windows `train` of `db` (labels >= 0 only; others are
-/// ignored): fits the FeatureSpace, stores the windows sorted by motion, and calibrates the
-/// per-part thresholds (for each calibration window, the per-part distance to the nearest of its
-/// motion's `part_candidates` nearest windows from another subject / clip / window; threshold =
-/// `percentile` quantile x slack). Offline: allocates.
-RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& db, const std::vector<int>& train,
-                                 const RecogniserConfig& cfg);
-
-// Its definition (offline; compiled once in src/train_recogniser.cpp when puppetry::compiled is linked).
-#if PUPPETRY_DEFINE(TRAIN_RECOGNISER)
 PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatures>& db, const std::vector<int>& train,
                                                const RecogniserConfig& cfg) {
   cfg.validate();
