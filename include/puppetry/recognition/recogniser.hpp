@@ -206,8 +206,11 @@ struct RecogniserModel {
   /// Standardised, permuted part features of raw part features (part_features layout) into
   /// out[part_space.in_dims]; `tmp` holds as many floats. No allocation.
   void standardise_parts(const double* raw, float* tmp, float* out) const {
-    part_space.standardise(raw, tmp);
-    for (int r = 0; r < part_space.in_dims; ++r) out[r] = tmp[part_perm[static_cast<std::size_t>(r)]];
+    (void)tmp;  // one pass: each dim standardised as FeatureSpace::standardise does, into its row
+    for (int r = 0; r < part_space.in_dims; ++r) {
+      const int d = part_perm[static_cast<std::size_t>(r)];
+      out[r] = static_cast<float>((raw[d] - part_space.mean[d]) * part_space.scale[d]);
+    }
   }
 
   int size() const { return static_cast<int>(label.size()); }
@@ -753,6 +756,7 @@ class Recogniser {
     pool_i_.resize(static_cast<std::size_t>(I * P));
     pool_d_.resize(static_cast<std::size_t>(I * P));
     pool_n_.resize(static_cast<std::size_t>(I));
+    slot_first_.resize(static_cast<std::size_t>(I));
     slot_i_.resize(static_cast<std::size_t>(I * model_->config.vote_pool));
     slot_pd_.resize(static_cast<std::size_t>(I * model_->config.vote_pool * kBodyPartCount));
     zv_.resize(static_cast<std::size_t>(D));
@@ -884,27 +888,31 @@ class Recogniser {
       int slots = 0;
       const int D = M.space.in_dims;
       for (int r = 0; r < D; ++r) zv_[static_cast<std::size_t>(r)] = z_[static_cast<std::size_t>(M.zv_perm[static_cast<std::size_t>(r)])];
-      for (int c = 0; c < I; ++c)
+      for (int c = 0; c < I; ++c) {
+        slot_first_[static_cast<std::size_t>(c)] = slots;
         for (int a = 0; a < std::min(V, pool_n_[static_cast<std::size_t>(c)]); ++a, ++slots)
           slot_i_[static_cast<std::size_t>(slots)] = pool_i_[static_cast<std::size_t>(c * P + a)];
-      // slot_pd_ is part-major (part p of slot s at p * S + s): kSlotGroup slots at a time, each
-      // part's sum in row order per slot (the same float sums as one slot at a time), the slots'
-      // independent sums interleaved
-      const int S = static_cast<int>(slot_i_.size());
-      const float* zv = zv_.data();
-      for (int g = 0; g < slots; g += kSlotGroup) {
-        const float* col[kSlotGroup];
-        for (int j = 0; j < kSlotGroup; ++j) col[j] = M.Zv.col(slot_i_[static_cast<std::size_t>(std::min(g + j, slots - 1))]).data();
-        for (int p = 0; p < kBodyPartCount; ++p) {
-          float t[kSlotGroup] = {};
-          for (int r = M.zv_begin[static_cast<std::size_t>(p)]; r < M.zv_begin[static_cast<std::size_t>(p) + 1]; ++r)
-            for (int j = 0; j < kSlotGroup; ++j) {
-              const float e = zv[r] - col[j][r];
-              t[j] += e * e;
-            }
-          for (int j = 0; j < kSlotGroup && g + j < slots; ++j) slot_pd_[static_cast<std::size_t>(p * S + g + j)] = t[j];
-        }
       }
+      // Exact bound of each hypothesis' k-th distance: any k slots' largest distance bounds it
+      // from above, and the whole-body k nearest (idx_, before the hypotheses overwrite it) are k
+      // slots: each is among its motion's pool, ranked as in the whole-body order. Slots beyond the
+      // bound cannot be among the k nearest, so they are not inserted (same result, same ties).
+      int bslot[64];
+      int nb = 0;
+      if (found == k && slots >= k)
+        for (; nb < k; ++nb) {
+          const int w = idx_[static_cast<std::size_t>(nb)], c = M.label[static_cast<std::size_t>(w)];
+          const int n_c = std::min(V, pool_n_[static_cast<std::size_t>(c)]);
+          int q = 0;
+          while (q < n_c && pool_i_[static_cast<std::size_t>(c * P + q)] != w) ++q;
+          if (q == n_c) break;  // not a slot (vote_pool < k, or an inexact search): no bound
+          bslot[nb] = slot_first_[static_cast<std::size_t>(c)] + q;
+        }
+      // slot_pd_ is part-major (part p of slot s at p * S + s): slot_part_sums() sums kSlotGroup
+      // slots at a time, each part's sum in row order per slot (the same float sums as one slot at
+      // a time), the slots in the lanes of packets
+      const int S = static_cast<int>(slot_i_.size());
+      slot_part_sums(slots, S);
       for (int h = 1; h < H; ++h) {
         const BodyPartMask hm = M.config.hypotheses[static_cast<std::size_t>(h)];
         // the remaining parts' sums, in part order per slot (vectorised over the slots)
@@ -913,9 +921,15 @@ class Recogniser {
         for (int p = 0; p < kBodyPartCount; ++p)
           if (!(hm & (1u << p)))
             for (int s = 0; s < slots; ++s) t[s] += slot_pd_[static_cast<std::size_t>(p * S + s)];
+        float bound = std::numeric_limits<float>::infinity();
+        if (nb == k) {
+          bound = t[bslot[0]];
+          for (int a = 1; a < k; ++a) bound = t[bslot[a]] > bound ? t[bslot[a]] : bound;
+        }
         int f = 0;
         for (int s = 0; s < slots; ++s)
-          if (f < k || t[s] < dst_[static_cast<std::size_t>(k - 1)]) insert_nearest(t[s], slot_i_[static_cast<std::size_t>(s)], k, f);
+          if (!(t[s] > bound) && (f < k || t[s] < dst_[static_cast<std::size_t>(k - 1)]))
+            insert_nearest(t[s], slot_i_[static_cast<std::size_t>(s)], k, f);
         hyp_motion_[static_cast<std::size_t>(h)] = f > 0 ? vote(f) : hyp_motion_[0];
       }
       // the other motion proposed by the most hypotheses (ties: the first in the table)
@@ -975,7 +989,58 @@ class Recogniser {
   const double* part_distances() const { return part_distance_; }
 
  private:
-  static constexpr int kSlotGroup = 8;  ///< slots whose part distances are summed together
+  /// Slots whose part distances are summed together: two packets of floats (8 with SSE).
+  static constexpr int kSlotGroup = 2 * Eigen::internal::packet_traits<float>::size;
+  /// Part-major per-part squared distances slot_pd_[p * S + s] of the permuted window zv_ to the
+  /// Zv columns of the first `slots` slots: per slot and part the float sum of (zv[r] - col[r])^2
+  /// in row order from 0 (the bits of the one-slot-at-a-time loop), the slots in the lanes of
+  /// packets: a packet's rows of one packet of slots loaded and transposed at a time (Eigen's
+  /// ptranspose), the group's two packets of slots interleaved. No allocation.
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wignored-attributes"  // PacketBlock<__m128, 4>, as inside Eigen
+#endif
+  void slot_part_sums(int slots, int S) {
+    namespace ei = Eigen::internal;
+    using Packet = ei::packet_traits<float>::type;
+    constexpr int PS = ei::packet_traits<float>::size;
+    constexpr int B = kSlotGroup / PS;
+    const RecogniserModel& M = *model_;
+    const float* zv = zv_.data();
+    for (int g = 0; g < slots; g += kSlotGroup) {
+      const float* col[kSlotGroup];
+      for (int j = 0; j < kSlotGroup; ++j) col[j] = M.Zv.col(slot_i_[static_cast<std::size_t>(std::min(g + j, slots - 1))]).data();
+      for (int p = 0; p < kBodyPartCount; ++p) {
+        const int rb = M.zv_begin[static_cast<std::size_t>(p)], re = M.zv_begin[static_cast<std::size_t>(p) + 1];
+        Packet acc[B];
+        for (int b = 0; b < B; ++b) acc[b] = ei::pset1<Packet>(0.0f);
+        int r = rb;
+        for (; r + PS <= re; r += PS)
+          for (int b = 0; b < B; ++b) {
+            ei::PacketBlock<Packet, PS> rows;
+            for (int j = 0; j < PS; ++j) rows.packet[j] = ei::ploadu<Packet>(col[b * PS + j] + r);
+            ei::ptranspose(rows);  // rows.packet[i]: row r + i of the packet's slots
+            for (int i = 0; i < PS; ++i) {
+              const Packet e = ei::psub(ei::pset1<Packet>(zv[r + i]), rows.packet[i]);
+              acc[b] = ei::padd(acc[b], ei::pmul(e, e));
+            }
+          }
+        for (; r < re; ++r)
+          for (int b = 0; b < B; ++b) {
+            EIGEN_ALIGN_MAX float v[PS];
+            for (int j = 0; j < PS; ++j) v[j] = col[b * PS + j][r];
+            const Packet e = ei::psub(ei::pset1<Packet>(zv[r]), ei::pload<Packet>(v));
+            acc[b] = ei::padd(acc[b], ei::pmul(e, e));
+          }
+        EIGEN_ALIGN_MAX float t[kSlotGroup];
+        for (int b = 0; b < B; ++b) ei::pstore(t + b * PS, acc[b]);
+        for (int j = 0; j < kSlotGroup && g + j < slots; ++j) slot_pd_[static_cast<std::size_t>(p * S + g + j)] = t[j];
+      }
+    }
+  }
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
   static std::shared_ptr<const RecogniserModel> checked(std::shared_ptr<const RecogniserModel> m) {
     if (!m) throw Error("Recogniser: no model");
     if (m->size() == 0) throw Error("Recogniser: model has no windows");
@@ -1084,6 +1149,7 @@ class Recogniser {
   std::vector<float> dst_;
   std::vector<double> scratch_;   // part_distances_to
   std::vector<int> pool_i_, pool_n_, slot_i_, hyp_motion_;  // per motion pools, vote slots, proposed motions
+  std::vector<int> slot_first_;   // per motion, its first slot
   std::vector<float> pool_d_, slot_pd_, zv_, sq_;
   std::vector<int> expl_i_;       // the explained motions' part-rule candidates
   std::vector<float> expl_d_;
