@@ -757,6 +757,9 @@ class Recogniser {
     pool_d_.resize(static_cast<std::size_t>(I * P));
     pool_n_.resize(static_cast<std::size_t>(I));
     slot_first_.resize(static_cast<std::size_t>(I));
+    slot_all_.resize(static_cast<std::size_t>(I * model_->config.vote_pool));
+    std::iota(slot_all_.begin(), slot_all_.end(), 0);
+    slot_live_.resize(slot_all_.size());
     slot_i_.resize(static_cast<std::size_t>(I * model_->config.vote_pool));
     slot_pd_.resize(static_cast<std::size_t>(I * model_->config.vote_pool * kBodyPartCount));
     zv_.resize(static_cast<std::size_t>(D));
@@ -908,28 +911,59 @@ class Recogniser {
           if (q == n_c) break;  // not a slot (vote_pool < k, or an inexact search): no bound
           bslot[nb] = slot_first_[static_cast<std::size_t>(c)] + q;
         }
-      // slot_pd_ is part-major (part p of slot s at p * S + s): slot_part_sums() sums kSlotGroup
-      // slots at a time, each part's sum in row order per slot (the same float sums as one slot at
-      // a time), the slots in the lanes of packets
+      // Slots no hypothesis can take (exact): a slot's distance under hypothesis h sums, in part
+      // order, the parts h leaves to the motion, non-negative floats, so it is at least the sum
+      // over the parts every hypothesis leaves (the torso, by default) in the same order (float
+      // addition is monotone). A slot whose sum over those parts exceeds every hypothesis' bound
+      // is never among their k nearest; the others (the live slots, in slot order) are summed
+      // part by part into slot_pd_ (part-major: part p of live slot q at p * S + q).
       const int S = static_cast<int>(slot_i_.size());
-      slot_part_sums(slots, S);
+      float hb[64];  // per hypothesis, its bound (+inf: none)
+      int live = slots;
+      const int* live_slot = slot_all_.data();
+      for (int h = 0; h < H; ++h) hb[h] = std::numeric_limits<float>::infinity();
+      BodyPartMask common = kAllBodyParts;
+      for (int h = 1; h < H; ++h) common &= BodyPartMask(~M.config.hypotheses[static_cast<std::size_t>(h)]);
+      if (nb == k) {
+        float bpd[kBodyPartCount * 64];
+        slot_part_sums(bslot, k, kAllBodyParts, bpd, k);
+        float lim = 0.0f;
+        for (int h = 1; h < H; ++h) {
+          const BodyPartMask hm = M.config.hypotheses[static_cast<std::size_t>(h)];
+          for (int a = 0; a < k; ++a) {
+            float t = 0.0f;
+            for (int p = 0; p < kBodyPartCount; ++p)
+              if (!(hm & (1u << p))) t += bpd[p * k + a];
+            hb[h] = a == 0 || t > hb[h] ? t : hb[h];
+          }
+          lim = hb[h] > lim ? hb[h] : lim;
+        }
+        if (common) {
+          slot_part_sums(slot_all_.data(), slots, common, slot_pd_.data(), S);
+          live = 0;
+          for (int q = 0; q < slots; ++q) {
+            float lb = 0.0f;
+            for (int p = 0; p < kBodyPartCount; ++p)
+              if (common & (1u << p)) lb += slot_pd_[static_cast<std::size_t>(p * S + q)];
+            if (!(lb > lim)) slot_live_[static_cast<std::size_t>(live++)] = q;
+          }
+          live_slot = slot_live_.data();
+        }
+      }
+      slot_part_sums(live_slot, live, kAllBodyParts, slot_pd_.data(), S);
       for (int h = 1; h < H; ++h) {
         const BodyPartMask hm = M.config.hypotheses[static_cast<std::size_t>(h)];
         // the remaining parts' sums, in part order per slot (vectorised over the slots)
         float* t = sq_.data();
-        for (int s = 0; s < slots; ++s) t[s] = 0.0f;
+        for (int q = 0; q < live; ++q) t[q] = 0.0f;
         for (int p = 0; p < kBodyPartCount; ++p)
           if (!(hm & (1u << p)))
-            for (int s = 0; s < slots; ++s) t[s] += slot_pd_[static_cast<std::size_t>(p * S + s)];
-        float bound = std::numeric_limits<float>::infinity();
-        if (nb == k) {
-          bound = t[bslot[0]];
-          for (int a = 1; a < k; ++a) bound = t[bslot[a]] > bound ? t[bslot[a]] : bound;
-        }
+            for (int q = 0; q < live; ++q) t[q] += slot_pd_[static_cast<std::size_t>(p * S + q)];
+        const float bound = hb[h];
         int f = 0;
-        for (int s = 0; s < slots; ++s)
-          if (!(t[s] > bound) && (f < k || t[s] < dst_[static_cast<std::size_t>(k - 1)]))
-            insert_nearest(t[s], slot_i_[static_cast<std::size_t>(s)], k, f);
+        for (int q = 0; q < live; ++q)
+          if (!(t[q] > bound) && (f < k || t[q] < dst_[static_cast<std::size_t>(k - 1)]))
+            insert_nearest(t[q], slot_i_[static_cast<std::size_t>(live_slot[q])], k, f);
         hyp_motion_[static_cast<std::size_t>(h)] = f > 0 ? vote(f) : hyp_motion_[0];
       }
       // the other motion proposed by the most hypotheses (ties: the first in the table)
@@ -991,26 +1025,27 @@ class Recogniser {
  private:
   /// Slots whose part distances are summed together: two packets of floats (8 with SSE).
   static constexpr int kSlotGroup = 2 * Eigen::internal::packet_traits<float>::size;
-  /// Part-major per-part squared distances slot_pd_[p * S + s] of the permuted window zv_ to the
-  /// Zv columns of the first `slots` slots: per slot and part the float sum of (zv[r] - col[r])^2
-  /// in row order from 0 (the bits of the one-slot-at-a-time loop), the slots in the lanes of
-  /// packets: a packet's rows of one packet of slots loaded and transposed at a time (Eigen's
-  /// ptranspose), the group's two packets of slots interleaved. No allocation.
+  /// Per-part squared distances out[p * stride + q] (the parts in `parts`) of the permuted window
+  /// zv_ to the Zv columns of the slots pos[0..n): per slot and part the float sum of
+  /// (zv[r] - col[r])^2 in row order from 0 (the bits of a one-slot-at-a-time loop), the slots in
+  /// the lanes of packets: a packet's rows of one packet of slots loaded and transposed at a time
+  /// (Eigen's ptranspose), the group's two packets of slots interleaved. No allocation.
 #if defined(__GNUC__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wignored-attributes"  // PacketBlock<__m128, 4>, as inside Eigen
 #endif
-  void slot_part_sums(int slots, int S) {
+  void slot_part_sums(const int* pos, int n, BodyPartMask parts, float* out, int stride) const {
     namespace ei = Eigen::internal;
     using Packet = ei::packet_traits<float>::type;
     constexpr int PS = ei::packet_traits<float>::size;
     constexpr int B = kSlotGroup / PS;
     const RecogniserModel& M = *model_;
     const float* zv = zv_.data();
-    for (int g = 0; g < slots; g += kSlotGroup) {
+    for (int g = 0; g < n; g += kSlotGroup) {
       const float* col[kSlotGroup];
-      for (int j = 0; j < kSlotGroup; ++j) col[j] = M.Zv.col(slot_i_[static_cast<std::size_t>(std::min(g + j, slots - 1))]).data();
+      for (int j = 0; j < kSlotGroup; ++j) col[j] = M.Zv.col(slot_i_[static_cast<std::size_t>(pos[std::min(g + j, n - 1)])]).data();
       for (int p = 0; p < kBodyPartCount; ++p) {
+        if (!(parts & (1u << p))) continue;
         const int rb = M.zv_begin[static_cast<std::size_t>(p)], re = M.zv_begin[static_cast<std::size_t>(p) + 1];
         Packet acc[B];
         for (int b = 0; b < B; ++b) acc[b] = ei::pset1<Packet>(0.0f);
@@ -1034,7 +1069,7 @@ class Recogniser {
           }
         EIGEN_ALIGN_MAX float t[kSlotGroup];
         for (int b = 0; b < B; ++b) ei::pstore(t + b * PS, acc[b]);
-        for (int j = 0; j < kSlotGroup && g + j < slots; ++j) slot_pd_[static_cast<std::size_t>(p * S + g + j)] = t[j];
+        for (int j = 0; j < kSlotGroup && g + j < n; ++j) out[p * stride + g + j] = t[j];
       }
     }
   }
@@ -1150,6 +1185,7 @@ class Recogniser {
   std::vector<double> scratch_;   // part_distances_to
   std::vector<int> pool_i_, pool_n_, slot_i_, hyp_motion_;  // per motion pools, vote slots, proposed motions
   std::vector<int> slot_first_;   // per motion, its first slot
+  std::vector<int> slot_all_, slot_live_;  // 0, 1, ... (every slot); the slots a hypothesis can take
   std::vector<float> pool_d_, slot_pd_, zv_, sq_;
   std::vector<int> expl_i_;       // the explained motions' part-rule candidates
   std::vector<float> expl_d_;
