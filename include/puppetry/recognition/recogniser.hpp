@@ -366,7 +366,6 @@ struct BruteForceSearch {
   static constexpr int kBlock = 8;   ///< columns per block of the pruning minima
   static constexpr int kMemo = 32;   ///< (range, k) of the calls whose last result is kept
   const RecogniserModel* m = nullptr;
-  Eigen::VectorXf dist;    ///< dot products of the columns with last_q
   Eigen::VectorXf last_q;  ///< the query whose scores `score` holds (every column)
   Eigen::VectorXf score;   ///< squared distances of every column to last_q, clamped at 0
   Eigen::MatrixXf Yt;      ///< the model's Y transposed (n x dims, column-major)
@@ -383,7 +382,7 @@ struct BruteForceSearch {
 
   BruteForceSearch() = default;
   explicit BruteForceSearch(const RecogniserModel& model)
-      : m(&model), dist(model.size()), last_q(Eigen::VectorXf::Zero(model.Y.rows())), score(model.size()), Yt(model.Y.transpose()),
+      : m(&model), last_q(Eigen::VectorXf::Zero(model.Y.rows())), score(model.size()), Yt(model.Y.transpose()),
         bmin(static_cast<std::size_t>(model.size() / kBlock + 1)), bsel(bmin.size()), keys(static_cast<std::size_t>(model.size())),
         memo(kMemo) {
     for (Memo& e : memo) e.idx.reserve(256);
@@ -398,21 +397,12 @@ struct BruteForceSearch {
     const int n = end - begin;
     if (n <= 0 || k <= 0) return 0;
     const int d_in = static_cast<int>(m->Y.rows());
-    const int N = static_cast<int>(Yt.rows());
     if (!scored || !std::equal(q, q + d_in, last_q.data())) {
       Eigen::Map<const Eigen::VectorXf> Q(q, d_in);
-      dist.noalias() = Yt * Q;  // column-major: vectorised over windows
       last_q = Q;
       scored = true;
       blocked = false;
-      const float qn = Q.squaredNorm();
-      float* v2 = score.data();
-      const float* dot = dist.data();
-      const float* yn = m->ynorm.data();
-      for (int i = 0; i < N; ++i) {  // vectorised: squared distances, clamped at 0
-        const float v = yn[i] - 2.0f * dot[i] + qn;
-        v2[i] = v < 0 ? 0.0f : v;
-      }
+      score_all(q, Q.squaredNorm());
     }
     const float* v2 = score.data();
     // Pruning (exact): the largest score of any k columns of the range bounds its k-th smallest
@@ -490,6 +480,51 @@ struct BruteForceSearch {
   }
 
  private:
+  /// score[i] = max(0, ynorm[i] - 2 dot_i + qn) for every column i, in one pass: dot_i = row i of
+  /// Yt times q summed as Eigen 3.4's column-major GEMV sums `Yt * q` (per row from 0, column by
+  /// column with pmadd, packets of rows; GeneralMatrixVector.h), so the same bits as that product
+  /// followed by the clamped distances, without storing the products.
+  void score_all(const float* q, float qn) {
+    namespace ei = Eigen::internal;
+    using Packet = ei::packet_traits<float>::type;
+    constexpr int PS = ei::packet_traits<float>::size;
+    const int N = static_cast<int>(Yt.rows()), J = static_cast<int>(Yt.cols());
+    const float* A = Yt.data();
+    const float* yn = m->ynorm.data();
+    float* v2 = score.data();
+    const Packet zero = ei::pset1<Packet>(0.0f), two = ei::pset1<Packet>(2.0f), pqn = ei::pset1<Packet>(qn);
+    auto clamped = [&](int i, const Packet& dot) {  // v < 0 ? 0 : v, v = yn - 2 dot + qn
+      const Packet v = ei::padd(ei::psub(ei::ploadu<Packet>(yn + i), ei::pmul(two, dot)), pqn);
+      ei::pstoreu(v2 + i, ei::pselect(ei::pcmp_lt(v, zero), zero, v));
+    };
+    int i = 0;
+    for (; i + 4 * PS <= N; i += 4 * PS) {
+      Packet c0 = zero, c1 = zero, c2 = zero, c3 = zero;
+      for (int j = 0; j < J; ++j) {
+        const Packet b = ei::pset1<Packet>(q[j]);
+        const float* a = A + static_cast<std::ptrdiff_t>(j) * N + i;
+        c0 = ei::pmadd(ei::ploadu<Packet>(a), b, c0);
+        c1 = ei::pmadd(ei::ploadu<Packet>(a + PS), b, c1);
+        c2 = ei::pmadd(ei::ploadu<Packet>(a + 2 * PS), b, c2);
+        c3 = ei::pmadd(ei::ploadu<Packet>(a + 3 * PS), b, c3);
+      }
+      clamped(i, c0);
+      clamped(i + PS, c1);
+      clamped(i + 2 * PS, c2);
+      clamped(i + 3 * PS, c3);
+    }
+    for (; i + PS <= N; i += PS) {
+      Packet c0 = zero;
+      for (int j = 0; j < J; ++j) c0 = ei::pmadd(ei::ploadu<Packet>(A + static_cast<std::ptrdiff_t>(j) * N + i), ei::pset1<Packet>(q[j]), c0);
+      clamped(i, c0);
+    }
+    for (; i < N; ++i) {
+      float c0 = 0.0f;
+      for (int j = 0; j < J; ++j) c0 += A[static_cast<std::ptrdiff_t>(j) * N + i] * q[j];
+      const float v = yn[i] - 2.0f * c0 + qn;
+      v2[i] = v < 0 ? 0.0f : v;
+    }
+  }
   /// bmin of the current scores (once per query).
   void block_minima() {
     if (blocked) return;
@@ -763,6 +798,7 @@ class Recogniser {
     slot_i_.resize(static_cast<std::size_t>(I * model_->config.vote_pool));
     slot_pd_.resize(static_cast<std::size_t>(I * model_->config.vote_pool * kBodyPartCount));
     zv_.resize(static_cast<std::size_t>(D));
+    zvb_.resize(static_cast<std::size_t>(D * Eigen::internal::packet_traits<float>::size));
     sq_.resize(static_cast<std::size_t>(std::max(D, I * model_->config.vote_pool)));
     hyp_motion_.resize(model_->config.hypotheses.size());
     expl_i_.resize(static_cast<std::size_t>(2 * model_->pool_size()));
@@ -891,6 +927,11 @@ class Recogniser {
       int slots = 0;
       const int D = M.space.in_dims;
       for (int r = 0; r < D; ++r) zv_[static_cast<std::size_t>(r)] = z_[static_cast<std::size_t>(M.zv_perm[static_cast<std::size_t>(r)])];
+      {
+        constexpr int PS = Eigen::internal::packet_traits<float>::size;
+        for (int r = 0; r < D; ++r)
+          for (int j = 0; j < PS; ++j) zvb_[static_cast<std::size_t>(r * PS + j)] = zv_[static_cast<std::size_t>(r)];
+      }
       for (int c = 0; c < I; ++c) {
         slot_first_[static_cast<std::size_t>(c)] = slots;
         for (int a = 0; a < std::min(V, pool_n_[static_cast<std::size_t>(c)]); ++a, ++slots)
@@ -1040,7 +1081,7 @@ class Recogniser {
     constexpr int PS = ei::packet_traits<float>::size;
     constexpr int B = kSlotGroup / PS;
     const RecogniserModel& M = *model_;
-    const float* zv = zv_.data();
+    const float* zvb = zvb_.data();
     for (int g = 0; g < n; g += kSlotGroup) {
       const float* col[kSlotGroup];
       for (int j = 0; j < kSlotGroup; ++j) col[j] = M.Zv.col(slot_i_[static_cast<std::size_t>(pos[std::min(g + j, n - 1)])]).data();
@@ -1056,7 +1097,7 @@ class Recogniser {
             for (int j = 0; j < PS; ++j) rows.packet[j] = ei::ploadu<Packet>(col[b * PS + j] + r);
             ei::ptranspose(rows);  // rows.packet[i]: row r + i of the packet's slots
             for (int i = 0; i < PS; ++i) {
-              const Packet e = ei::psub(ei::pset1<Packet>(zv[r + i]), rows.packet[i]);
+              const Packet e = ei::psub(rows.packet[i], ei::ploadu<Packet>(zvb + (r + i) * PS));  // -(z - col): same square
               acc[b] = ei::padd(acc[b], ei::pmul(e, e));
             }
           }
@@ -1064,7 +1105,7 @@ class Recogniser {
           for (int b = 0; b < B; ++b) {
             EIGEN_ALIGN_MAX float v[PS];
             for (int j = 0; j < PS; ++j) v[j] = col[b * PS + j][r];
-            const Packet e = ei::psub(ei::pset1<Packet>(zv[r]), ei::pload<Packet>(v));
+            const Packet e = ei::psub(ei::pload<Packet>(v), ei::ploadu<Packet>(zvb + r * PS));
             acc[b] = ei::padd(acc[b], ei::pmul(e, e));
           }
         EIGEN_ALIGN_MAX float t[kSlotGroup];
@@ -1187,6 +1228,7 @@ class Recogniser {
   std::vector<int> slot_first_;   // per motion, its first slot
   std::vector<int> slot_all_, slot_live_;  // 0, 1, ... (every slot); the slots a hypothesis can take
   std::vector<float> pool_d_, slot_pd_, zv_, sq_;
+  std::vector<float> zvb_;        // zv_, each value repeated over a packet's lanes
   std::vector<int> expl_i_;       // the explained motions' part-rule candidates
   std::vector<float> expl_d_;
   std::vector<double> rawp_;      // part features (part_subwindows > 1)
