@@ -16,6 +16,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace puppetry {
 
@@ -26,6 +27,51 @@ inline const char* heading_block_name(int b) {
   static const char* const n[kHeadingBlockCount] = {"position", "velocity", "yaw_rate", "vertical_velocity", "vertical_speed", "speed", "travel"};
   return (b >= 0 && b < kHeadingBlockCount) ? n[b] : "?";
 }
+
+/// The per-frame and per-step terms of HeadingFeatures::compute_range for a sliding window, each
+/// computed once when its frame arrives (a frame's heading-frame joint offsets; a step's joint
+/// velocities in the newer frame's heading, speeds, heading change, time step, root rise):
+/// HeadingFeatures::compute_terms() then only sums them over the runs, with the same float
+/// operations in the same order as compute_range(). Push the frames the window gets, in step with
+/// it (same capacity, clear() with it). Fixed capacity; push() does not allocate.
+class HeadingTerms {
+ public:
+  static constexpr int kJoints = kTrackerJointCount - 1;
+  struct Frame {
+    double offset[kJoints][3];  ///< (d . L, d_y, d . F) of each non-root joint's offset d from the root
+    bool degenerate = false;    ///< hip and shoulder lines give no heading (compute_range falls back)
+  };
+  struct Step {
+    double velocity[kJoints][3];  ///< the joint's root-relative velocity v in the newer frame's heading
+    double speed[kJoints];        ///< |v|
+    double dpsi = 0, dt = 0, dy = 0;  ///< heading change, time step, root rise
+  };
+  HeadingTerms() = default;
+  explicit HeadingTerms(int capacity) : frames_(static_cast<std::size_t>(capacity)), steps_(static_cast<std::size_t>(capacity)) {}
+  int capacity() const { return static_cast<int>(frames_.size()); }
+  int size() const { return size_; }
+  void clear() {
+    size_ = 0;
+    head_ = 0;
+  }
+  /// Appends frame f (the window's next frame), and the step from the previous one; `rate_hz` the
+  /// nominal rate compute_range() is given (its time step where timestamps do not increase).
+  void push(const TrackerFrame& f, double rate_hz);
+  /// Frame i of the window (0 = oldest) and step s (from frame s to s + 1).
+  const Frame& frame(int i) const { return frames_[static_cast<std::size_t>(slot(i))]; }
+  const Step& step(int s) const { return steps_[static_cast<std::size_t>(slot(s + 1))]; }
+
+ private:
+  int slot(int i) const {
+    int k = head_ - size_ + i;
+    if (k < 0) k += capacity();
+    return k;
+  }
+  std::vector<Frame> frames_;
+  std::vector<Step> steps_;  ///< at the newer frame's slot
+  int head_ = 0, size_ = 0;
+  TrackerFrame last_;        ///< the newest frame pushed
+};
 
 /// Heading-frame features of a window of TrackerFrames (15 TrackerJoints, root = torso).
 ///
@@ -258,6 +304,67 @@ struct HeadingFeatures {
     }
   }
 
+  /// compute_range() over the n frames whose terms `T` holds (T.size() == n, frame(i) its frame
+  /// i), from the terms: the same sums in the same order, so the same bits. False (out untouched)
+  /// when T does not hold n frames or a frame has no heading of its own (compute_range gives it
+  /// the window's first heading: compute it with compute_range()). No allocation.
+  template <class FrameAt>
+  bool compute_terms(const HeadingTerms& T, FrameAt&& frame, int n, double* out) const {
+    if (T.size() != n || n < 2) return false;
+    for (int t = 0; t < n; ++t)
+      if (T.frame(t).degenerate) return false;
+    const int D = dims();
+    for (int d = 0; d < D; ++d) out[d] = 0.0;
+    const int pj = parts * kJoints * 3;
+    double* pos = out;
+    double* vel = out + pj;
+    double* yaw = out + 2 * pj;
+    double* vert = yaw + parts;
+    double* vspeed = vert + parts;
+    double* speed = vspeed + parts;
+    double* travel = speed + parts * kJoints;
+    for (int c = 0; c < parts; ++c) {
+      int a, b;
+      run(n, c, a, b);
+      const double inv = 1.0 / (b - a);
+      double* o = pos + c * kJoints * 3;
+      for (int t = a; t < b; ++t) {
+        const HeadingTerms::Frame& f = T.frame(t);
+        for (int k = 0; k < kJoints; ++k) {
+          o[k * 3 + 0] += inv * f.offset[k][0];
+          o[k * 3 + 1] += inv * f.offset[k][1];
+          o[k * 3 + 2] += inv * f.offset[k][2];
+        }
+      }
+    }
+    const int m = n - 1;
+    for (int c = 0; c < parts; ++c) {
+      int a, b;
+      run(m, c, a, b);
+      const double inv = 1.0 / (b - a);
+      double travel_dt = 0.0;
+      double* o = vel + c * kJoints * 3;
+      double* sp = speed + c * kJoints;
+      for (int s = a; s < b; ++s) {
+        const HeadingTerms::Step& st = T.step(s);
+        for (int k = 0; k < kJoints; ++k) {
+          sp[k] += inv * st.speed[k];
+          o[k * 3 + 0] += inv * st.velocity[k][0];
+          o[k * 3 + 1] += inv * st.velocity[k][1];
+          o[k * 3 + 2] += inv * st.velocity[k][2];
+        }
+        yaw[c] += inv * st.dpsi / st.dt;
+        travel_dt += st.dt;
+        vert[c] += inv * st.dy / st.dt;
+        vspeed[c] += inv * std::abs(st.dy) / st.dt;
+      }
+      const Eigen::Vector3d dr = frame(b).position[kRoot] - frame(a).position[kRoot];
+      travel[c] = travel_dt > 0 ? std::sqrt(dr.x() * dr.x() + dr.z() * dr.z()) / travel_dt : 0.0;
+      travel[c] = std::max(0.0, travel[c] - travel_dead_zone);
+    }
+    return true;
+  }
+
   /// One-run features (this->parts == 1) of a window of n frames from the features `fine_out`
   /// that `fine` (more runs, same rate and dead zone) computed over the same frames: every block
   /// but travel is a mean over the frames (differences), i.e. the run-length-weighted mean of the
@@ -321,5 +428,56 @@ struct HeadingFeatures {
     if (b <= a) b = a + 1;
   }
 };
+
+// The terms as compute_range() computes them inside its loops (same expressions).
+inline void HeadingTerms::push(const TrackerFrame& f, double rate_hz) {
+  constexpr int kRoot = HeadingFeatures::kRoot;
+  const int at = head_;
+  Frame& fr = frames_[static_cast<std::size_t>(at)];
+  {
+    const double lx = (f.position[kLeftHip].x() - f.position[kRightHip].x()) + (f.position[kLeftShoulder].x() - f.position[kRightShoulder].x());
+    const double lz = (f.position[kLeftHip].z() - f.position[kRightHip].z()) + (f.position[kLeftShoulder].z() - f.position[kRightShoulder].z());
+    const double q = lx * lx + lz * lz;
+    fr.degenerate = !(q > 1e-12) || !std::isfinite(q);
+    double cs, sn;
+    HeadingFeatures::heading_dir(f, 1.0, 0.0, cs, sn);
+    const Eigen::Vector3d& r = f.position[kRoot];
+    for (int k = 0; k < kJoints; ++k) {
+      const Eigen::Vector3d d = f.position[HeadingFeatures::joint_of_slot(k)] - r;
+      fr.offset[k][0] = cs * d.x() - sn * d.z();
+      fr.offset[k][1] = d.y();
+      fr.offset[k][2] = sn * d.x() + cs * d.z();
+    }
+  }
+  if (size_ > 0) {
+    const TrackerFrame& f0 = last_;
+    const TrackerFrame& f1 = f;
+    Step& st = steps_[static_cast<std::size_t>(at)];
+    const double nominal_dt = rate_hz > 0 ? 1.0 / rate_hz : 1.0 / 30.0;
+    double dt = f1.time - f0.time;
+    if (!(dt > 1e-6) || !std::isfinite(dt)) dt = nominal_dt;
+    double c0, s0, cs, sn;
+    HeadingFeatures::heading_dir(f0, 1.0, 0.0, c0, s0);
+    HeadingFeatures::heading_dir(f1, c0, s0, cs, sn);
+    const Eigen::Vector3d& r0 = f0.position[kRoot];
+    const Eigen::Vector3d& r1 = f1.position[kRoot];
+    for (int k = 0; k < kJoints; ++k) {
+      const int j = HeadingFeatures::joint_of_slot(k);
+      const Eigen::Vector3d v = ((f1.position[j] - r1) - (f0.position[j] - r0)) / dt;
+      st.speed[k] = v.norm();
+      st.velocity[k][0] = cs * v.x() - sn * v.z();
+      st.velocity[k][1] = v.y();
+      st.velocity[k][2] = sn * v.x() + cs * v.z();
+    }
+    double dpsi = std::atan2(c0 * sn - s0 * cs, c0 * cs + s0 * sn);
+    if (dpsi >= 3.14159265358979323846) dpsi = -3.14159265358979323846;
+    st.dpsi = dpsi;
+    st.dt = dt;
+    st.dy = r1.y() - r0.y();
+  }
+  last_ = f;
+  head_ = head_ + 1 == capacity() ? 0 : head_ + 1;
+  if (size_ < capacity()) ++size_;
+}
 
 }  // namespace puppetry

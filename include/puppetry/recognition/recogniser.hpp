@@ -457,19 +457,14 @@ struct BruteForceSearch {
       }
     }
     int found = 0;
-    if (nk > 4 * k) {
+    // the k smallest keys, ascending (keys are distinct: the k nearest, ties in column order)
+    if (nk > k) {
       found = k;
       std::nth_element(key, key + (k - 1), key + nk);
-      std::sort(key, key + k);
     } else {
-      for (int a = 0; a < nk; ++a) {  // a few more than k: insert each into the k smallest
-        const std::uint64_t v = key[a];
-        if (found == k && !(v < key[k - 1])) continue;
-        int p = found < k ? found++ : k - 1;
-        while (p > 0 && key[p - 1] > v) { key[p] = key[p - 1]; --p; }
-        key[p] = v;
-      }
+      found = nk;
     }
+    std::sort(key, key + found);
     if (mem) mem->idx.clear();
     for (int a = 0; a < found; ++a) {
       idx[a] = static_cast<int>(key[a] & 0xffffffffu);
@@ -775,7 +770,7 @@ template <class Search = BruteForceSearch>
 class Recogniser {
  public:
   explicit Recogniser(std::shared_ptr<const RecogniserModel> model)
-      : model_(checked(std::move(model))), window_(model_->window_frames), search_(*model_) {
+      : model_(checked(std::move(model))), window_(model_->window_frames), terms_(model_->window_frames), search_(*model_) {
     const int D = model_->features.dims();
     raw_.resize(D);
     z_.resize(D);
@@ -816,6 +811,7 @@ class Recogniser {
   /// Forgets the window (after a tracking gap or a change of performer).
   void reset() {
     window_.clear();
+    terms_.clear();
     frame_counter_ = 0;
     intention_ = Intention{};
   }
@@ -841,6 +837,7 @@ class Recogniser {
     if (!std::isfinite(frame_.time)) frame_.time = window_.empty() ? 0.0 : window_.newest().time + 1.0 / model_->rate;
     const double dt = window_.empty() ? 0.0 : frame_.time - window_.newest().time;
     window_.push(frame_);
+    if (model_->separate_part_features()) terms_.push(frame_, model_->rate);
     if (!complete || !window_.full()) {
       intention_ = Intention{};
       frame_counter_ = 0;
@@ -854,7 +851,9 @@ class Recogniser {
     // second pass over the frames) when the runs partition the window
     bool have_search = false;
     if (model_->separate_part_features()) {
-      model_->part_features.compute(window_, model_->rate, rawp_.data());
+      // from the frames' and steps' terms kept with the window (the same bits), else the frames
+      if (!model_->part_features.compute_terms(terms_, [&](int i) -> const TrackerFrame& { return window_[i]; }, window_.size(), rawp_.data()))
+        model_->part_features.compute(window_, model_->rate, rawp_.data());
       have_search = model_->features.merge_runs(model_->part_features, rawp_.data(),
                                                 [&](int i) -> const TrackerFrame& { return window_[i]; }, window_.size(), model_->rate, raw_.data());
     }
@@ -1215,6 +1214,7 @@ class Recogniser {
 
   std::shared_ptr<const RecogniserModel> model_;
   FeatureWindow window_;
+  HeadingTerms terms_;  // the window's per-frame and per-step feature terms (part features)
   Search search_;
   TrackerFrame frame_;
   std::array<Eigen::Vector3d, kTrackerJointCount> last_good_;
