@@ -368,6 +368,7 @@ struct BruteForceSearch {
   const RecogniserModel* m = nullptr;
   Eigen::VectorXf last_q;  ///< the query whose scores `score` holds (every column)
   Eigen::VectorXf score;   ///< squared distances of every column to last_q, clamped at 0
+  Eigen::VectorXf qb;      ///< last_q, each value over a packet's lanes (score_all)
   Eigen::MatrixXf Yt;      ///< the model's Y transposed (n x dims, column-major)
   std::vector<float> bmin, bsel;    ///< per block of kBlock scores: its minimum; the k smallest of them
   std::vector<std::uint64_t> keys;  ///< (score bits, column) of the columns a call selects among
@@ -382,7 +383,7 @@ struct BruteForceSearch {
 
   BruteForceSearch() = default;
   explicit BruteForceSearch(const RecogniserModel& model)
-      : m(&model), last_q(Eigen::VectorXf::Zero(model.Y.rows())), score(model.size()), Yt(model.Y.transpose()),
+      : m(&model), last_q(Eigen::VectorXf::Zero(model.Y.rows())), score(model.size()), qb(model.Y.rows() * Eigen::internal::packet_traits<float>::size), Yt(model.Y.transpose()),
         bmin(static_cast<std::size_t>(model.size() / kBlock + 1)), bsel(bmin.size()), keys(static_cast<std::size_t>(model.size())),
         memo(kMemo) {
     for (Memo& e : memo) e.idx.reserve(256);
@@ -492,11 +493,13 @@ struct BruteForceSearch {
       const Packet v = ei::padd(ei::psub(ei::ploadu<Packet>(yn + i), ei::pmul(two, dot)), pqn);
       ei::pstoreu(v2 + i, ei::pselect(ei::pcmp_lt(v, zero), zero, v));
     };
+    float* qbp = qb.data();  // q[j] over a packet's lanes (aligned: an Eigen vector, j * PS floats in)
+    for (int j = 0; j < J; ++j) ei::pstore(qbp + j * PS, ei::pset1<Packet>(q[j]));
     int i = 0;
     for (; i + 4 * PS <= N; i += 4 * PS) {
       Packet c0 = zero, c1 = zero, c2 = zero, c3 = zero;
       for (int j = 0; j < J; ++j) {
-        const Packet b = ei::pset1<Packet>(q[j]);
+        const Packet b = ei::pload<Packet>(qbp + j * PS);
         const float* a = A + static_cast<std::ptrdiff_t>(j) * N + i;
         c0 = ei::pmadd(ei::ploadu<Packet>(a), b, c0);
         c1 = ei::pmadd(ei::ploadu<Packet>(a + PS), b, c1);
@@ -510,7 +513,7 @@ struct BruteForceSearch {
     }
     for (; i + PS <= N; i += PS) {
       Packet c0 = zero;
-      for (int j = 0; j < J; ++j) c0 = ei::pmadd(ei::ploadu<Packet>(A + static_cast<std::ptrdiff_t>(j) * N + i), ei::pset1<Packet>(q[j]), c0);
+      for (int j = 0; j < J; ++j) c0 = ei::pmadd(ei::ploadu<Packet>(A + static_cast<std::ptrdiff_t>(j) * N + i), ei::pload<Packet>(qbp + j * PS), c0);
       clamped(i, c0);
     }
     for (; i < N; ++i) {
