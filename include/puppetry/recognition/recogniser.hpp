@@ -242,8 +242,11 @@ struct RecogniserModel {
   /// Standardised, permuted part features of raw part features (part_features layout) into
   /// out[part_space.in_dims]; `tmp` holds as many floats. No allocation.
   void standardise_parts(const double* raw, float* tmp, float* out) const {
-    part_space.standardise(raw, tmp);
-    for (int r = 0; r < part_space.in_dims; ++r) out[r] = tmp[part_perm[static_cast<std::size_t>(r)]];
+    (void)tmp;  // one pass: each dim standardised as FeatureSpace::standardise does, into its row
+    for (int r = 0; r < part_space.in_dims; ++r) {
+      const int d = part_perm[static_cast<std::size_t>(r)];
+      out[r] = static_cast<float>((raw[d] - part_space.mean[d]) * part_space.scale[d]);
+    }
   }
 
   int size() const { return static_cast<int>(label.size()); }
@@ -399,9 +402,9 @@ struct BruteForceSearch {
   static constexpr int kBlock = 8;   ///< columns per block of the pruning minima
   static constexpr int kMemo = 32;   ///< (range, k) of the calls whose last result is kept
   const RecogniserModel* m = nullptr;
-  Eigen::VectorXf dist;    ///< dot products of the columns with last_q
   Eigen::VectorXf last_q;  ///< the query whose scores `score` holds (every column)
   Eigen::VectorXf score;   ///< squared distances of every column to last_q, clamped at 0
+  Eigen::VectorXf qb;      ///< last_q, each value over a packet's lanes (score_all)
   Eigen::MatrixXf Yt;      ///< the model's Y transposed (n x dims, column-major)
   std::vector<float> bmin, bsel;    ///< per block of kBlock scores: its minimum; the k smallest of them
   std::vector<std::uint64_t> keys;  ///< (score bits, column) of the columns a call selects among
@@ -416,7 +419,7 @@ struct BruteForceSearch {
 
   BruteForceSearch() = default;
   explicit BruteForceSearch(const RecogniserModel& model)
-      : m(&model), dist(model.size()), last_q(Eigen::VectorXf::Zero(model.Y.rows())), score(model.size()), Yt(model.Y.transpose()),
+      : m(&model), last_q(Eigen::VectorXf::Zero(model.Y.rows())), score(model.size()), qb(model.Y.rows() * Eigen::internal::packet_traits<float>::size), Yt(model.Y.transpose()),
         bmin(static_cast<std::size_t>(model.size() / kBlock + 1)), bsel(bmin.size()), keys(static_cast<std::size_t>(model.size())),
         memo(kMemo) {
     for (Memo& e : memo) e.idx.reserve(256);
@@ -431,21 +434,12 @@ struct BruteForceSearch {
     const int n = end - begin;
     if (n <= 0 || k <= 0) return 0;
     const int d_in = static_cast<int>(m->Y.rows());
-    const int N = static_cast<int>(Yt.rows());
     if (!scored || !std::equal(q, q + d_in, last_q.data())) {
       Eigen::Map<const Eigen::VectorXf> Q(q, d_in);
-      dist.noalias() = Yt * Q;  // column-major: vectorised over windows
       last_q = Q;
       scored = true;
       blocked = false;
-      const float qn = Q.squaredNorm();
-      float* v2 = score.data();
-      const float* dot = dist.data();
-      const float* yn = m->ynorm.data();
-      for (int i = 0; i < N; ++i) {  // vectorised: squared distances, clamped at 0
-        const float v = yn[i] - 2.0f * dot[i] + qn;
-        v2[i] = v < 0 ? 0.0f : v;
-      }
+      score_all(q, Q.squaredNorm());
     }
     const float* v2 = score.data();
     // Pruning (exact): the largest score of any k columns of the range bounds its k-th smallest
@@ -500,19 +494,14 @@ struct BruteForceSearch {
       }
     }
     int found = 0;
-    if (nk > 4 * k) {
+    // the k smallest keys, ascending (keys are distinct: the k nearest, ties in column order)
+    if (nk > k) {
       found = k;
       std::nth_element(key, key + (k - 1), key + nk);
-      std::sort(key, key + k);
     } else {
-      for (int a = 0; a < nk; ++a) {  // a few more than k: insert each into the k smallest
-        const std::uint64_t v = key[a];
-        if (found == k && !(v < key[k - 1])) continue;
-        int p = found < k ? found++ : k - 1;
-        while (p > 0 && key[p - 1] > v) { key[p] = key[p - 1]; --p; }
-        key[p] = v;
-      }
+      found = nk;
     }
+    std::sort(key, key + found);
     if (mem) mem->idx.clear();
     for (int a = 0; a < found; ++a) {
       idx[a] = static_cast<int>(key[a] & 0xffffffffu);
@@ -523,6 +512,53 @@ struct BruteForceSearch {
   }
 
  private:
+  /// score[i] = max(0, ynorm[i] - 2 dot_i + qn) for every column i, in one pass: dot_i = row i of
+  /// Yt times q summed as Eigen 3.4's column-major GEMV sums `Yt * q` (per row from 0, column by
+  /// column with pmadd, packets of rows; GeneralMatrixVector.h), so the same bits as that product
+  /// followed by the clamped distances, without storing the products.
+  void score_all(const float* q, float qn) {
+    namespace ei = Eigen::internal;
+    using Packet = ei::packet_traits<float>::type;
+    constexpr int PS = ei::packet_traits<float>::size;
+    const int N = static_cast<int>(Yt.rows()), J = static_cast<int>(Yt.cols());
+    const float* A = Yt.data();
+    const float* yn = m->ynorm.data();
+    float* v2 = score.data();
+    const Packet zero = ei::pset1<Packet>(0.0f), two = ei::pset1<Packet>(2.0f), pqn = ei::pset1<Packet>(qn);
+    auto clamped = [&](int i, const Packet& dot) {  // v < 0 ? 0 : v, v = yn - 2 dot + qn
+      const Packet v = ei::padd(ei::psub(ei::ploadu<Packet>(yn + i), ei::pmul(two, dot)), pqn);
+      ei::pstoreu(v2 + i, ei::pselect(ei::pcmp_lt(v, zero), zero, v));
+    };
+    float* qbp = qb.data();  // q[j] over a packet's lanes (aligned: an Eigen vector, j * PS floats in)
+    for (int j = 0; j < J; ++j) ei::pstore(qbp + j * PS, ei::pset1<Packet>(q[j]));
+    int i = 0;
+    for (; i + 4 * PS <= N; i += 4 * PS) {
+      Packet c0 = zero, c1 = zero, c2 = zero, c3 = zero;
+      for (int j = 0; j < J; ++j) {
+        const Packet b = ei::pload<Packet>(qbp + j * PS);
+        const float* a = A + static_cast<std::ptrdiff_t>(j) * N + i;
+        c0 = ei::pmadd(ei::ploadu<Packet>(a), b, c0);
+        c1 = ei::pmadd(ei::ploadu<Packet>(a + PS), b, c1);
+        c2 = ei::pmadd(ei::ploadu<Packet>(a + 2 * PS), b, c2);
+        c3 = ei::pmadd(ei::ploadu<Packet>(a + 3 * PS), b, c3);
+      }
+      clamped(i, c0);
+      clamped(i + PS, c1);
+      clamped(i + 2 * PS, c2);
+      clamped(i + 3 * PS, c3);
+    }
+    for (; i + PS <= N; i += PS) {
+      Packet c0 = zero;
+      for (int j = 0; j < J; ++j) c0 = ei::pmadd(ei::ploadu<Packet>(A + static_cast<std::ptrdiff_t>(j) * N + i), ei::pload<Packet>(qbp + j * PS), c0);
+      clamped(i, c0);
+    }
+    for (; i < N; ++i) {
+      float c0 = 0.0f;
+      for (int j = 0; j < J; ++j) c0 += A[static_cast<std::ptrdiff_t>(j) * N + i] * q[j];
+      const float v = yn[i] - 2.0f * c0 + qn;
+      v2[i] = v < 0 ? 0.0f : v;
+    }
+  }
   /// bmin of the current scores (once per query).
   void block_minima() {
     if (blocked) return;
@@ -855,7 +891,7 @@ template <class Search = BruteForceSearch>
 class Recogniser {
  public:
   explicit Recogniser(std::shared_ptr<const RecogniserModel> model)
-      : model_(checked(std::move(model))), window_(model_->window_frames), search_(*model_) {
+      : model_(checked(std::move(model))), window_(model_->window_frames), terms_(model_->window_frames), search_(*model_) {
     const int D = model_->features.dims();
     raw_.resize(D);
     z_.resize(D);
@@ -871,9 +907,14 @@ class Recogniser {
     pool_i_.resize(static_cast<std::size_t>(I * P));
     pool_d_.resize(static_cast<std::size_t>(I * P));
     pool_n_.resize(static_cast<std::size_t>(I));
+    slot_first_.resize(static_cast<std::size_t>(I));
+    slot_all_.resize(static_cast<std::size_t>(I * model_->config.vote_pool));
+    std::iota(slot_all_.begin(), slot_all_.end(), 0);
+    slot_live_.resize(slot_all_.size());
     slot_i_.resize(static_cast<std::size_t>(I * model_->config.vote_pool));
     slot_pd_.resize(static_cast<std::size_t>(I * model_->config.vote_pool * kBodyPartCount));
     zv_.resize(static_cast<std::size_t>(D));
+    zvb_.resize(static_cast<std::size_t>(D * Eigen::internal::packet_traits<float>::size));
     sq_.resize(static_cast<std::size_t>(std::max(D, I * model_->config.vote_pool)));
     hyp_motion_.resize(model_->config.hypotheses.size());
     expl_i_.resize(static_cast<std::size_t>(2 * model_->pool_size()));
@@ -891,6 +932,7 @@ class Recogniser {
   /// Forgets the window (after a tracking gap or a change of performer).
   void reset() {
     window_.clear();
+    terms_.clear();
     frame_counter_ = 0;
     intention_ = Intention{};
   }
@@ -916,6 +958,7 @@ class Recogniser {
     if (!std::isfinite(frame_.time)) frame_.time = window_.empty() ? 0.0 : window_.newest().time + 1.0 / model_->rate;
     const double dt = window_.empty() ? 0.0 : frame_.time - window_.newest().time;
     window_.push(frame_);
+    if (model_->separate_part_features()) terms_.push(frame_, model_->rate);
     if (!complete || !window_.full()) {
       intention_ = Intention{};
       frame_counter_ = 0;
@@ -929,7 +972,9 @@ class Recogniser {
     // second pass over the frames) when the runs partition the window
     bool have_search = false;
     if (model_->separate_part_features()) {
-      model_->part_features.compute(window_, model_->rate, rawp_.data());
+      // from the frames' and steps' terms kept with the window (the same bits), else the frames
+      if (!model_->part_features.compute_terms(terms_, [&](int i) -> const TrackerFrame& { return window_[i]; }, window_.size(), rawp_.data()))
+        model_->part_features.compute(window_, model_->rate, rawp_.data());
       have_search = model_->features.merge_runs(model_->part_features, rawp_.data(),
                                                 [&](int i) -> const TrackerFrame& { return window_[i]; }, window_.size(), model_->rate, raw_.data());
     }
@@ -1017,38 +1062,87 @@ class Recogniser {
       int slots = 0;
       const int D = M.space.in_dims;
       for (int r = 0; r < D; ++r) zv_[static_cast<std::size_t>(r)] = z_[static_cast<std::size_t>(M.zv_perm[static_cast<std::size_t>(r)])];
-      for (int c = 0; c < I; ++c)
-        for (int a = 0; a < (steps_enough(c) ? std::min(V, pool_n_[static_cast<std::size_t>(c)]) : 0); ++a, ++slots)
+      {
+        constexpr int PS = Eigen::internal::packet_traits<float>::size;
+        for (int r = 0; r < D; ++r)
+          for (int j = 0; j < PS; ++j) zvb_[static_cast<std::size_t>(r * PS + j)] = zv_[static_cast<std::size_t>(r)];
+      }
+      // a motion's slots: its first vote_pool pool windows; none when the legs' step evidence rules
+      // the motion out (step_quantile)
+      const auto slot_n = [&](int c) { return steps_enough(c) ? std::min(V, pool_n_[static_cast<std::size_t>(c)]) : 0; };
+      for (int c = 0; c < I; ++c) {
+        slot_first_[static_cast<std::size_t>(c)] = slots;
+        for (int a = 0; a < slot_n(c); ++a, ++slots)
           slot_i_[static_cast<std::size_t>(slots)] = pool_i_[static_cast<std::size_t>(c * P + a)];
-      // slot_pd_ is part-major (part p of slot s at p * S + s): kSlotGroup slots at a time, each
-      // part's sum in row order per slot (the same float sums as one slot at a time), the slots'
-      // independent sums interleaved
+      }
+      // Exact bound of each hypothesis' k-th distance: any k slots' largest distance bounds it
+      // from above, and the whole-body k nearest (idx_, before the hypotheses overwrite it) are k
+      // slots: each is among its motion's pool, ranked as in the whole-body order. Slots beyond the
+      // bound cannot be among the k nearest, so they are not inserted (same result, same ties).
+      int bslot[64];
+      int nb = 0;
+      if (found == k && slots >= k)
+        for (; nb < k; ++nb) {
+          const int w = idx_[static_cast<std::size_t>(nb)], c = M.label[static_cast<std::size_t>(w)];
+          const int n_c = slot_n(c);
+          int q = 0;
+          while (q < n_c && pool_i_[static_cast<std::size_t>(c * P + q)] != w) ++q;
+          if (q == n_c) break;  // not a slot (vote_pool < k, or an inexact search): no bound
+          bslot[nb] = slot_first_[static_cast<std::size_t>(c)] + q;
+        }
+      // Slots no hypothesis can take (exact): a slot's distance under hypothesis h sums, in part
+      // order, the parts h leaves to the motion, non-negative floats, so it is at least the sum
+      // over the parts every hypothesis leaves (the torso, by default) in the same order (float
+      // addition is monotone). A slot whose sum over those parts exceeds every hypothesis' bound
+      // is never among their k nearest; the others (the live slots, in slot order) are summed
+      // part by part into slot_pd_ (part-major: part p of live slot q at p * S + q).
       const int S = static_cast<int>(slot_i_.size());
-      const float* zv = zv_.data();
-      for (int g = 0; g < slots; g += kSlotGroup) {
-        const float* col[kSlotGroup];
-        for (int j = 0; j < kSlotGroup; ++j) col[j] = M.Zv.col(slot_i_[static_cast<std::size_t>(std::min(g + j, slots - 1))]).data();
-        for (int p = 0; p < kBodyPartCount; ++p) {
-          float t[kSlotGroup] = {};
-          for (int r = M.zv_begin[static_cast<std::size_t>(p)]; r < M.zv_begin[static_cast<std::size_t>(p) + 1]; ++r)
-            for (int j = 0; j < kSlotGroup; ++j) {
-              const float e = zv[r] - col[j][r];
-              t[j] += e * e;
-            }
-          for (int j = 0; j < kSlotGroup && g + j < slots; ++j) slot_pd_[static_cast<std::size_t>(p * S + g + j)] = t[j];
+      float hb[64];  // per hypothesis, its bound (+inf: none)
+      int live = slots;
+      const int* live_slot = slot_all_.data();
+      for (int h = 0; h < H; ++h) hb[h] = std::numeric_limits<float>::infinity();
+      BodyPartMask common = kAllBodyParts;
+      for (int h = 1; h < H; ++h) common &= BodyPartMask(~M.config.hypotheses[static_cast<std::size_t>(h)]);
+      if (nb == k) {
+        float bpd[kBodyPartCount * 64];
+        slot_part_sums(bslot, k, kAllBodyParts, bpd, k);
+        float lim = 0.0f;
+        for (int h = 1; h < H; ++h) {
+          const BodyPartMask hm = M.config.hypotheses[static_cast<std::size_t>(h)];
+          for (int a = 0; a < k; ++a) {
+            float t = 0.0f;
+            for (int p = 0; p < kBodyPartCount; ++p)
+              if (!(hm & (1u << p))) t += bpd[p * k + a];
+            hb[h] = a == 0 || t > hb[h] ? t : hb[h];
+          }
+          lim = hb[h] > lim ? hb[h] : lim;
+        }
+        if (common) {
+          slot_part_sums(slot_all_.data(), slots, common, slot_pd_.data(), S);
+          live = 0;
+          for (int q = 0; q < slots; ++q) {
+            float lb = 0.0f;
+            for (int p = 0; p < kBodyPartCount; ++p)
+              if (common & (1u << p)) lb += slot_pd_[static_cast<std::size_t>(p * S + q)];
+            if (!(lb > lim)) slot_live_[static_cast<std::size_t>(live++)] = q;
+          }
+          live_slot = slot_live_.data();
         }
       }
+      slot_part_sums(live_slot, live, kAllBodyParts, slot_pd_.data(), S);
       for (int h = 1; h < H; ++h) {
         const BodyPartMask hm = M.config.hypotheses[static_cast<std::size_t>(h)];
         // the remaining parts' sums, in part order per slot (vectorised over the slots)
         float* t = sq_.data();
-        for (int s = 0; s < slots; ++s) t[s] = 0.0f;
+        for (int q = 0; q < live; ++q) t[q] = 0.0f;
         for (int p = 0; p < kBodyPartCount; ++p)
           if (!(hm & (1u << p)))
-            for (int s = 0; s < slots; ++s) t[s] += slot_pd_[static_cast<std::size_t>(p * S + s)];
+            for (int q = 0; q < live; ++q) t[q] += slot_pd_[static_cast<std::size_t>(p * S + q)];
+        const float bound = hb[h];
         int f = 0;
-        for (int s = 0; s < slots; ++s)
-          if (f < k || t[s] < dst_[static_cast<std::size_t>(k - 1)]) insert_nearest(t[s], slot_i_[static_cast<std::size_t>(s)], k, f);
+        for (int q = 0; q < live; ++q)
+          if (!(t[q] > bound) && (f < k || t[q] < dst_[static_cast<std::size_t>(k - 1)]))
+            insert_nearest(t[q], slot_i_[static_cast<std::size_t>(live_slot[q])], k, f);
         hyp_motion_[static_cast<std::size_t>(h)] = f > 0 ? vote(f) : hyp_motion_[0];
       }
       // the other motion proposed by the most hypotheses (ties: the first in the table)
@@ -1112,7 +1206,59 @@ class Recogniser {
   const double* part_distances() const { return part_distance_; }
 
  private:
-  static constexpr int kSlotGroup = 8;  ///< slots whose part distances are summed together
+  /// Slots whose part distances are summed together: two packets of floats (8 with SSE).
+  static constexpr int kSlotGroup = 2 * Eigen::internal::packet_traits<float>::size;
+  /// Per-part squared distances out[p * stride + q] (the parts in `parts`) of the permuted window
+  /// zv_ to the Zv columns of the slots pos[0..n): per slot and part the float sum of
+  /// (zv[r] - col[r])^2 in row order from 0 (the bits of a one-slot-at-a-time loop), the slots in
+  /// the lanes of packets: a packet's rows of one packet of slots loaded and transposed at a time
+  /// (Eigen's ptranspose), the group's two packets of slots interleaved. No allocation.
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wignored-attributes"  // PacketBlock<__m128, 4>, as inside Eigen
+#endif
+  void slot_part_sums(const int* pos, int n, BodyPartMask parts, float* out, int stride) const {
+    namespace ei = Eigen::internal;
+    using Packet = ei::packet_traits<float>::type;
+    constexpr int PS = ei::packet_traits<float>::size;
+    constexpr int B = kSlotGroup / PS;
+    const RecogniserModel& M = *model_;
+    const float* zvb = zvb_.data();
+    for (int g = 0; g < n; g += kSlotGroup) {
+      const float* col[kSlotGroup];
+      for (int j = 0; j < kSlotGroup; ++j) col[j] = M.Zv.col(slot_i_[static_cast<std::size_t>(pos[std::min(g + j, n - 1)])]).data();
+      for (int p = 0; p < kBodyPartCount; ++p) {
+        if (!(parts & (1u << p))) continue;
+        const int rb = M.zv_begin[static_cast<std::size_t>(p)], re = M.zv_begin[static_cast<std::size_t>(p) + 1];
+        Packet acc[B];
+        for (int b = 0; b < B; ++b) acc[b] = ei::pset1<Packet>(0.0f);
+        int r = rb;
+        for (; r + PS <= re; r += PS)
+          for (int b = 0; b < B; ++b) {
+            ei::PacketBlock<Packet, PS> rows;
+            for (int j = 0; j < PS; ++j) rows.packet[j] = ei::ploadu<Packet>(col[b * PS + j] + r);
+            ei::ptranspose(rows);  // rows.packet[i]: row r + i of the packet's slots
+            for (int i = 0; i < PS; ++i) {
+              const Packet e = ei::psub(rows.packet[i], ei::ploadu<Packet>(zvb + (r + i) * PS));  // -(z - col): same square
+              acc[b] = ei::padd(acc[b], ei::pmul(e, e));
+            }
+          }
+        for (; r < re; ++r)
+          for (int b = 0; b < B; ++b) {
+            EIGEN_ALIGN_MAX float v[PS];
+            for (int j = 0; j < PS; ++j) v[j] = col[b * PS + j][r];
+            const Packet e = ei::psub(ei::pload<Packet>(v), ei::ploadu<Packet>(zvb + r * PS));
+            acc[b] = ei::padd(acc[b], ei::pmul(e, e));
+          }
+        EIGEN_ALIGN_MAX float t[kSlotGroup];
+        for (int b = 0; b < B; ++b) ei::pstore(t + b * PS, acc[b]);
+        for (int j = 0; j < kSlotGroup && g + j < n; ++j) out[p * stride + g + j] = t[j];
+      }
+    }
+  }
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
   static std::shared_ptr<const RecogniserModel> checked(std::shared_ptr<const RecogniserModel> m) {
     if (!m) throw Error("Recogniser: no model");
     if (m->size() == 0) throw Error("Recogniser: model has no windows");
@@ -1219,6 +1365,7 @@ class Recogniser {
 
   std::shared_ptr<const RecogniserModel> model_;
   FeatureWindow window_;
+  HeadingTerms terms_;  // the window's per-frame and per-step feature terms (part features)
   Search search_;
   TrackerFrame frame_;
   std::array<Eigen::Vector3d, kTrackerJointCount> last_good_;
@@ -1229,7 +1376,10 @@ class Recogniser {
   std::vector<float> dst_;
   std::vector<double> scratch_;   // part_distances_to
   std::vector<int> pool_i_, pool_n_, slot_i_, hyp_motion_;  // per motion pools, vote slots, proposed motions
+  std::vector<int> slot_first_;   // per motion, its first slot
+  std::vector<int> slot_all_, slot_live_;  // 0, 1, ... (every slot); the slots a hypothesis can take
   std::vector<float> pool_d_, slot_pd_, zv_, sq_;
+  std::vector<float> zvb_;        // zv_, each value repeated over a packet's lanes
   std::vector<int> expl_i_;       // the explained motions' part-rule candidates
   std::vector<float> expl_d_;
   std::vector<double> rawp_;      // part features (part_subwindows > 1)
