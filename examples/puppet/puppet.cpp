@@ -59,6 +59,7 @@ const char* kUsage =
     "              the standing pose onto the database's idle pose\n"
     "  --teach CLASS  record a teach take instead of playing: --teach-seconds S (default 4) of the source from\n"
     "              --teach-from T seconds (default 0) written as a recording to --out FILE\n"
+    "  --step-quantile Q  default mode: RecogniserConfig::step_quantile (step evidence, docs/performer-space.md) [0]\n"
     "  --out       output folder (default: build/puppet): timeline.json, character.bvh (.glb, .vrma), index.html, summary.json\n";
 
 struct Args {
@@ -75,6 +76,7 @@ struct Args {
   double scale = 1.0, noise = 0.0;
   unsigned long long seed = 1;
   bool quiet = false;
+  double step_quantile = -1.0;  // < 0: the default recogniser's
 };
 
 /// character.glb and character.vrma beside character.bvh (docs/gltf.md), when built with TinyGLTF.
@@ -139,6 +141,10 @@ Args parse(int argc, char** argv) {
     else if (f == "--mode") a.mode = value(i);
     else if (f == "--out") { a.out = value(i); a.out_given = true; }
     else if (f == "--quiet") a.quiet = true;
+    else if (f == "--step-quantile") {
+      a.step_quantile = number(f, value(i));
+      if (!(a.step_quantile >= 0.0 && a.step_quantile <= 0.5)) throw Error("--step-quantile must be in [0, 0.5]");
+    }
     else throw Error("unknown argument '" + f + "'");
   }
   if (a.source.empty()) throw Error("no performer given (--recording, --tracker, --performer-asf/--performer-amc, --openni or --stream)");
@@ -351,11 +357,18 @@ int main(int argc, char** argv) {
     if (a.no_mimicry) mimicry.clear();
     puppet::ModelFiles files{a.database, mimicry, a.examples, a.mode == "paper" ? PuppetMethod::Paper : PuppetMethod::Default, a.labels};
     files.tracker_input = a.source != "performer";  // --performer-asf: mocap, no tracker-space training
+    files.step_quantile = a.step_quantile;
     const puppet::Database built = puppet::load_model(files, a.quiet);
     const puppet::Database* db = &built;
     if (!a.quiet)
       std::printf("puppetry-puppet: %zu clips, %d windows, %d library clips from %s; character %s\n", db->clips,
                   db->model->report.windows, db->model->report.library_clips, a.database.c_str(), db->model->character_name.c_str());
+    if (!a.quiet && db->model->recogniser_model && !db->model->recogniser_model->step_floor.empty()) {
+      std::printf("puppetry-puppet: step evidence (step_quantile %g), floors (m/s):", db->model->recogniser_model->config.step_quantile);
+      for (std::size_t m = 0; m < db->model->motions.size(); ++m)
+        std::printf(" %s %.3f", db->model->motions[m].c_str(), db->model->recogniser_model->step_floor[m]);
+      std::printf("\n");
+    }
     auto run = [&](auto recogniser) {
       if (perf) {
         PerformanceStream st{perf.get()};

@@ -81,6 +81,7 @@ struct ModelFiles {
   PuppetMethod method = PuppetMethod::Default;
   std::string labels;                  ///< paper labels JSON ("" = MotionLabels::paper())
   bool tracker_input = true;           ///< a tracker drives the character (false: a mocap performer): PuppetConfig::tracker_space
+  double step_quantile = -1.0;         ///< >= 0: RecogniserConfig::step_quantile of the default recogniser (< 0: its default)
 };
 
 /// A built model and where it came from.
@@ -150,6 +151,13 @@ inline Database load_model(const ModelFiles& files, bool quiet) {
   Database d;
   d.index_path = files.index_path;
   d.clips = src.clips.size();
+  if (files.step_quantile >= 0 && config.method == PuppetMethod::Default) {  // the recogniser build_puppet would pick, changed
+    const bool with_takes = !src.takes.empty();
+    RecogniserConfig c = config.tracker_space.enabled(with_takes) && !with_takes ? performer_recogniser_config()
+                                                                                : config.recogniser_for(with_takes);
+    c.step_quantile = files.step_quantile;
+    config.recogniser = c;
+  }
   d.model = build_puppet(src, config);
   for (const Group& g : groups) {
     std::vector<const TakeReport*> r;

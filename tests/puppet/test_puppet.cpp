@@ -259,6 +259,8 @@ TEST_CASE("clear errors with exit status 1", "[puppet][errors]") {
   CHECK(slurp(log).find("no performer given") != std::string::npos);
   CHECK(puppet("--bogus", log) == 1);
   CHECK(slurp(log).find("unknown argument '--bogus'") != std::string::npos);
+  CHECK(puppet("--step-quantile 0.6", log) == 1);
+  CHECK(slurp(log).find("--step-quantile must be in [0, 0.5]") != std::string::npos);
   CHECK(puppet("--recording", log) == 1);
   CHECK(slurp(log).find("needs a value") != std::string::npos);
   CHECK(puppet("--recording " + q(dir / "missing.jsonl") + " " + demo, log) == 1);

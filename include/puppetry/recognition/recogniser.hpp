@@ -127,8 +127,11 @@ struct RecogniserConfig {
   /// hypotheses. A standing sway or a tracker's whole-body jitter moves both legs together and is
   /// no step. Measured (docs/performer-space.md; 0.35 and the gate chosen on those evaluations):
   /// Kinect LOSO with examples, standing waves -> legs idle 44.7 -> 91.6 %, waves 79.7 -> 81.3 %,
-  /// jogging, walks, standing unchanged; --tracker-space standing idle 88.5 -> 88.0 %; not the
-  /// default (the demo was not measured with it).
+  /// jogging, walks, standing unchanged; --tracker-space standing idle 88.5 -> 88.0 %. Not the
+  /// default: on the demo (puppetry-puppet --step-quantile) the performer walking on the spot
+  /// steps at ~0.27 m/s, under walk_forward's floor (0.29 / 0.56 m/s, shipped / CMU database), so
+  /// walking while waving an arm turns DM: that row 95.7 -> 9.5 % / 99.5 -> 0 %, agreement
+  /// 87.8 -> 75.4 % / 86.8 -> 74.3 % (every quantile 0.05-0.35 loses it on CMU).
   double step_quantile = 0.0;
   /// HC thresholds set against spliced parts (issue 12, opt-in, off by default): per motion and
   /// part, the calibration windows (the `percentile` quantile's samples) are also scored with that
