@@ -25,6 +25,7 @@ option(PUPPETRY_SANITIZE "Build tests with AddressSanitizer + UndefinedBehaviorS
 option(PUPPETRY_TSAN "Build tests with ThreadSanitizer" OFF)
 option(PUPPETRY_BUILD_COMPILED "Build puppetry::compiled (src/: the default types instantiated once, the facade)" ON)
 option(PUPPETRY_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+option(PUPPETRY_PCH "Precompile the standard, Eigen, nlohmann-json and Catch2 headers of the tests, examples and benchmark (build speed only)" ${PUPPETRY_IS_TOP_LEVEL})
 option(PUPPETRY_TEST_SANITIZERS "Register the sanitizer trees (ASan+UBSan suite, TSan threads, fuzz regressions) as ctest tests" ${PUPPETRY_IS_TOP_LEVEL})
 
 include(GNUInstallDirs)
@@ -90,12 +91,29 @@ if(PUPPETRY_IS_TOP_LEVEL)
   endif()
 endif()
 
+# --- precompiled headers (PUPPETRY_PCH; build speed only, docs/building.md) ---------------------
+# Only third-party headers are precompiled: the standard library, Eigen, nlohmann-json and (for the
+# tests) Catch2 — never puppetry's own, whose meaning depends on PUPPETRY_COMPILED. Every program
+# and test executable is one translation unit, so one PCH is built per kind and reused
+# (REUSE_FROM) by all of them (puppetry-record: 24.5 -> 20.9 s CPU with GCC 12 at -O3). The
+# compiled unit does not use one (its TUs measured the same with and without), nor does
+# tests/headers: a header-alone check must see only what the header includes.
+set(PUPPETRY_PCH_HEADERS <algorithm> <array> <cmath> <cstdint> <cstdio> <filesystem> <fstream> <functional>
+    <limits> <map> <memory> <sstream> <string> <utility> <vector> <Eigen/Core> <Eigen/Geometry>)
+if(TARGET nlohmann_json::nlohmann_json)
+  list(APPEND PUPPETRY_PCH_HEADERS <nlohmann/json.hpp>)
+endif()
+
 # Example programs, tools and benchmarks link puppetry::compiled when it is built (the tests do,
 # tests/CMakeLists.txt): they then see the offline builders' and the controller core's
 # declarations only and do not compile them again (detail/header_only.hpp, docs/building.md).
+# With PUPPETRY_PCH they also reuse the programs' precompiled header.
 function(puppetry_use_compiled target)
   if(TARGET puppetry::compiled)
     target_link_libraries(${target} PRIVATE puppetry::compiled)
+  endif()
+  if(TARGET puppetry_pch_programs)
+    target_precompile_headers(${target} REUSE_FROM puppetry_pch_programs)
   endif()
 endfunction()
 
@@ -109,6 +127,23 @@ function(puppetry_write_if_changed path content)
     file(WRITE ${path} "${content}")
   endif()
 endfunction()
+
+# puppetry_add_pch(name [LIBS targets...] [HEADERS headers...]): an object library that only builds
+# the precompiled header of PUPPETRY_PCH_HEADERS plus HEADERS, for targets to REUSE_FROM.
+function(puppetry_add_pch name)
+  cmake_parse_arguments(P "" "" "LIBS;HEADERS" ${ARGN})
+  set(_src ${CMAKE_CURRENT_BINARY_DIR}/${name}.cpp)
+  puppetry_write_if_changed(${_src} "// builds the precompiled header of ${name} (PUPPETRY_PCH)\n")
+  add_library(${name} OBJECT ${_src})
+  target_link_libraries(${name} PRIVATE puppetry ${P_LIBS})
+  if(TARGET nlohmann_json::nlohmann_json)
+    target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
+  endif()
+  target_precompile_headers(${name} PRIVATE ${PUPPETRY_PCH_HEADERS} ${P_HEADERS})
+endfunction()
+if(PUPPETRY_PCH)
+  puppetry_add_pch(puppetry_pch_programs)  # reused by the example programs, tools and the benchmark
+endif()
 
 # Every directory below the calling directory with a CMakeLists.txt is a component.
 macro(puppetry_add_component_dirs)

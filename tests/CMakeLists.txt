@@ -7,6 +7,17 @@ include(Catch)
 
 add_library(puppetry_catch_main OBJECT support/catch_main.cpp)
 target_link_libraries(puppetry_catch_main PUBLIC Catch2::Catch2)
+# Catch2's runner (CATCH_CONFIG_MAIN) is test infrastructure, not code under test: compiled without
+# optimisation it builds in a fraction of the time (28 s CPU at -O3) and runs the same.
+if(NOT MSVC)
+  target_compile_options(puppetry_catch_main PRIVATE -O0)
+endif()
+
+# With PUPPETRY_PCH every test executable reuses one precompiled header: the programs' headers
+# (top-level CMakeLists.txt) and Catch2.
+if(PUPPETRY_PCH)
+  puppetry_add_pch(puppetry_pch_tests LIBS Catch2::Catch2 HEADERS <catch2/catch.hpp>)
+endif()
 
 # Each test executable is one unity translation unit (PUPPETRY_TEST_UNITY, on by default): the
 # library's inline code is compiled once per executable instead of once per test file, which is
@@ -33,6 +44,9 @@ function(puppetry_add_test)
   endif()
   if(PUPPETRY_TEST_UNITY)
     set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
+  if(TARGET puppetry_pch_tests)
+    target_precompile_headers(${T_NAME} REUSE_FROM puppetry_pch_tests)
   endif()
   # -w NoTests: a registered name that matches no test case (a `;` in a name splits it) fails
   catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: " EXTRA_ARGS -w NoTests PROPERTIES TIMEOUT 600)

@@ -1,6 +1,7 @@
 // Performer space (issue 8): standing calibration, heading / root-height stabiliser, teach(),
 // PartHysteresis, and the leave-one-Kinect-subject-out targets on the real recordings.
 #include <adapters/performer/kinect_eval.hpp>
+#include <kinect_data.hpp>
 
 #include <puppetry/input/performer_space.hpp>
 #include <puppetry/recognition/performer_examples.hpp>
@@ -244,15 +245,11 @@ TEST_CASE("Kinect: the stabiliser cuts heading and root-height jitter on UTKinec
 // travelling <= 0.15 m/s (still_frames; 2156 windows, 2318 under the definition without the travel
 // test).
 TEST_CASE("Kinect: leave-one-subject-out targets (jogging, walks, standing, arm waves)", "[performer][data]") {
-  const auto dir = puppetry_test::kinect_dir();
-  PUPPETRY_REQUIRE_DATA(dir, "Kinect recordings");
-  const auto cmu_dir = puppetry_test::cmu_dir();
-  PUPPETRY_REQUIRE_DATA(cmu_dir, "CMU clips");
+  PUPPETRY_REQUIRE_KINECT_AND_CMU();
   performer::KinectEvalOptions opt;
   opt.progress = false;
   REQUIRE(opt.config.travel_weight == performer_recogniser_config().travel_weight);
-  const auto db = performer::load_cmu((cmu_dir / "INDEX.tsv").string(), opt.config);
-  const auto set = performer::load_mimicry((dir / "MIMICRY.tsv").string());
+  const auto [db, set] = puppetry_test::load_kinect_eval_data(opt.config);
   const auto r = performer::evaluate_kinect(db, set, opt);
   REQUIRE(r.subjects.size() == 7);
   const auto& s = r.total;
@@ -281,15 +278,11 @@ TEST_CASE("Kinect: leave-one-subject-out targets (jogging, walks, standing, arm 
 // waves after 1.2 s -> legs idle, filtered: measured 31.4 % by default, 54.3 % with limb_cost
 // (2026-12-18; all 7 folds 44.7 -> 60.1 %, docs/performer-space.md). Target >= 90 %: not reached.
 TEST_CASE("Kinect: limb_cost keeps the legs of standing wavers idle more often (two folds)", "[performer][data]") {
-  const auto dir = puppetry_test::kinect_dir();
-  PUPPETRY_REQUIRE_DATA(dir, "Kinect recordings");
-  const auto cmu_dir = puppetry_test::cmu_dir();
-  PUPPETRY_REQUIRE_DATA(cmu_dir, "CMU clips");
+  PUPPETRY_REQUIRE_KINECT_AND_CMU();
   performer::KinectEvalOptions opt;
   opt.progress = false;
   opt.only_subjects = {"s01", "s04"};
-  const auto db = performer::load_cmu((cmu_dir / "INDEX.tsv").string(), opt.config);
-  const auto set = performer::load_mimicry((dir / "MIMICRY.tsv").string());
+  const auto [db, set] = puppetry_test::load_kinect_eval_data(opt.config);
   const auto base = performer::evaluate_kinect(db, set, opt);
   opt.config.limb_cost = true;
   const auto limb = performer::evaluate_kinect(db, set, opt);

@@ -5,6 +5,7 @@
 #include <alloc_hook.hpp>  // the one counting allocator of this executable (tests/support)
 
 #include <adapters/performer/kinect_eval.hpp>
+#include <kinect_data.hpp>
 #include <puppetry/recognition/step_evidence.hpp>
 
 #include <synthetic_frames.hpp>
@@ -100,16 +101,12 @@ TEST_CASE("step evidence: Recogniser::push allocates nothing and the stillest mo
 // idle 85.3 -> 85.5 % (all 7 folds: docs/performer-space.md, legs idle 44.7 -> 91.6 %). The
 // floors are under the measured figures; 0.35 was chosen on this evaluation.
 TEST_CASE("Kinect: step evidence keeps the legs of standing wavers idle (two folds)", "[performer][data][step]") {
-  const auto dir = puppetry_test::kinect_dir();
-  PUPPETRY_REQUIRE_DATA(dir, "Kinect recordings");
-  const auto cmu_dir = puppetry_test::cmu_dir();
-  PUPPETRY_REQUIRE_DATA(cmu_dir, "CMU clips");
+  PUPPETRY_REQUIRE_KINECT_AND_CMU();
   using namespace puppetry;
   performer::KinectEvalOptions opt;
   opt.progress = false;
   opt.only_subjects = {"s01", "s04"};
-  const auto db = performer::load_cmu((cmu_dir / "INDEX.tsv").string(), opt.config);
-  const auto set = performer::load_mimicry((dir / "MIMICRY.tsv").string());
+  const auto [db, set] = puppetry_test::load_kinect_eval_data(opt.config);
   const auto base = performer::evaluate_kinect(db, set, opt);
   opt.config.step_quantile = 0.35;
   const auto step = performer::evaluate_kinect(db, set, opt);

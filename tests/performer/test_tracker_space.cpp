@@ -6,6 +6,7 @@
 // recordings (skipped without them).
 #include <adapters/asf/clip_index.hpp>
 #include <adapters/performer/kinect_eval.hpp>
+#include <kinect_data.hpp>
 
 #include <puppetry/build/build_puppet.hpp>
 #include <puppetry/input/tracker_model.hpp>
@@ -113,15 +114,11 @@ TEST_CASE("resample_tempo: a slower copy has more frames, interpolated positions
 // DM/HC 9.1 / 10.2 %, walking DM/HC 9.3 / 8.5 %; floors a little under, all inside the targets
 // (>= 70, >= 85, <= 15, <= 15 %).
 TEST_CASE("Kinect, clip database only: trained in tracker space, real walks walk and standing stands", "[performer][tracker_space][data]") {
-  const auto dir = puppetry_test::kinect_dir();
-  PUPPETRY_REQUIRE_DATA(dir, "Kinect recordings");
-  const auto cmu_dir = puppetry_test::cmu_dir();
-  PUPPETRY_REQUIRE_DATA(cmu_dir, "CMU clips");
+  PUPPETRY_REQUIRE_KINECT_AND_CMU();
   performer::KinectEvalOptions opt;
   opt.progress = false;
   opt.use_tracker_space();
-  const auto db = performer::load_cmu((cmu_dir / "INDEX.tsv").string(), opt.config);
-  const auto set = performer::load_mimicry((dir / "MIMICRY.tsv").string());
+  const auto [db, set] = puppetry_test::load_kinect_eval_data(opt.config);
   const auto r = performer::evaluate_kinect(db, set, opt);
   REQUIRE(r.subjects.size() == 7);
   const auto& s = r.total;
