@@ -31,6 +31,23 @@ eval::LoadedData& cmu() {
   return data;
 }
 
+/// Under the sanitizers (PUPPETRY_SANITIZE: the ASan+UBSan tree of `make test`) the three largest
+/// evaluations below run on about a quarter of their volume (one replaced part of four, 30 folds):
+/// the same code paths, checked for memory errors and undefined behaviour, in a quarter of the time
+/// (they were 227 s of that tree's run). Their figures' floors are checked by the Release run of
+/// the same tests, on the whole volume, in the same `make test`.
+#if defined(PUPPETRY_SANITIZE)
+constexpr bool kFullVolume = false;
+#else
+constexpr bool kFullVolume = true;
+#endif
+
+/// The replaced parts the hybrid evaluations loop over.
+std::vector<int> hybrid_parts() {
+  if (kFullVolume) return {kBodyLeftArm, kBodyRightArm, kBodyLeftLeg, kBodyRightLeg};
+  return {kBodyRightArm};
+}
+
 fs::path temp_dir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("puppetry_test_eval_" + name);
   fs::remove_all(p);
@@ -77,8 +94,14 @@ TEST_CASE("eval: segment-LOO (the paper's protocol), default recogniser >= 95.5 
   eval::Options opt;
   opt.protocol = eval::Protocol::SegmentLoo;
   opt.progress = false;
+  if (!kFullVolume) opt.max_folds = 30;
   const eval::Scores s = eval::evaluate(cmu(), opt);
   WARN("segment-LOO 512 ms: " << 100 * s.accuracy() << " % over " << s.windows << " held-out segments, DM " << 100 * s.dm_share() << " %");
+  if (!kFullVolume) {
+    CHECK(s.windows > 0);
+    WARN("sanitizer run: 30 folds, the floors are checked by the Release run");
+    return;
+  }
   CHECK(s.accuracy() >= 0.955);
   CHECK(s.dm_share() < 0.05);
   CHECK(s.windows > 100);
@@ -121,7 +144,7 @@ TEST_CASE("eval: hybrid windows from real clips, whole-window part rule (the fir
   RecogniserConfig cfg;
   cfg.whole_window_parts();
   long n = 0, hc = 0;
-  for (int part : {kBodyLeftArm, kBodyRightArm, kBodyLeftLeg, kBodyRightLeg}) {
+  for (int part : hybrid_parts()) {
     const eval::HybridScores h = eval::evaluate_hybrid(cmu(), cfg, part, 40);
     WARN(body_part_name(part) << ": HC with that part " << 100 * h.hc_share() << " % of " << h.windows << " hybrid windows (only that part "
          << 100.0 * h.exactly_part / std::max(1L, h.windows) << " %, DM " << 100.0 * h.dm / std::max(1L, h.windows) << " %)");
@@ -131,7 +154,7 @@ TEST_CASE("eval: hybrid windows from real clips, whole-window part rule (the fir
   }
   // measured 72.2 % (puppetry-eval --hybrid 60 --part-subwindows 1 --part-pool 0 --percentile 0.9):
   // below issue 3's 80 %, which the default sub-window rule reaches (next test)
-  CHECK(double(hc) / n >= 0.60);
+  if (kFullVolume) CHECK(double(hc) / n >= 0.60);
 }
 
 namespace {
@@ -151,7 +174,7 @@ TEST_CASE("eval: default part rule, hybrid windows from real clips give HC with 
   PUPPETRY_REQUIRE_DATA(puppetry_test::cmu_dir(), "CMU clips");
   const RecogniserConfig cfg = part_rule_config();
   long n = 0, hc = 0, nd = 0, hcd = 0, hc_host = 0;
-  for (int part : {kBodyLeftArm, kBodyRightArm, kBodyLeftLeg, kBodyRightLeg}) {
+  for (int part : hybrid_parts()) {
     const eval::HybridScores h = eval::evaluate_hybrid(cmu(), cfg, part, 60);  // = puppetry-eval --hybrid 60
     hc_host += h.host_hc_with_part;
     WARN(body_part_name(part) << " (part rule): HC with that part " << 100 * h.hc_share() << " % of " << h.windows << ", distinct "
@@ -167,9 +190,10 @@ TEST_CASE("eval: default part rule, hybrid windows from real clips give HC with 
   // measured with the part-hypothesis vote (issue 12): 82.3 % of 288 / 85.0 % of 266 distinct, the
   // host's motion in 92.4 % of the HC-with-part windows (whole-body vote: 83.3 / 86.1 / 88.8 %);
   // issue 12's target (90 % / 95 %) is not reached: the floors are under the measured figures
+  WARN("host motion among HC with the part: " << 100.0 * hc_host / std::max(1L, hc) << " %");
+  if (!kFullVolume) return;  // one part under the sanitizers: the floors are the Release run's
   CHECK(double(hc) / n >= 0.80);
   CHECK(double(hcd) / nd >= 0.83);
-  WARN("host motion among HC with the part: " << 100.0 * hc_host / std::max(1L, hc) << " %");
   CHECK(double(hc_host) / std::max(1L, hc) >= 0.90);
 }
 
