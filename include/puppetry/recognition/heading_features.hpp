@@ -223,19 +223,29 @@ struct HeadingFeatures {
     s = -lz * inv;
   }
 
+  /// The output's blocks in `out` (the layout above), zeroed: positions, velocities, yaw rates,
+  /// vertical velocities, vertical speeds, joint speeds, travel.
+  struct Blocks {
+    double *pos, *vel, *yaw, *vert, *vspeed, *speed, *travel;
+  };
+  Blocks zeroed_blocks(double* out) const {
+    for (int d = 0; d < dims(); ++d) out[d] = 0.0;
+    const int pj = parts * kJoints * 3;
+    Blocks b;
+    b.pos = out;
+    b.vel = out + pj;
+    b.yaw = out + 2 * pj;
+    b.vert = b.yaw + parts;
+    b.vspeed = b.vert + parts;
+    b.speed = b.vspeed + parts;
+    b.travel = b.speed + parts * kJoints;
+    return b;
+  }
+
   /// Same over frames[0..n) of any indexable sequence (offline use: a clip's frames).
   template <class FrameAt>
   void compute_range(FrameAt&& frame, int n, double rate_hz, double* out) const {
-    const int D = dims();
-    for (int d = 0; d < D; ++d) out[d] = 0.0;
-    const int pj = parts * kJoints * 3;
-    double* pos = out;
-    double* vel = out + pj;
-    double* yaw = out + 2 * pj;
-    double* vert = yaw + parts;
-    double* vspeed = vert + parts;
-    double* speed = vspeed + parts;
-    double* travel = speed + parts * kJoints;
+    const auto [pos, vel, yaw, vert, vspeed, speed, travel] = zeroed_blocks(out);
     const double nominal_dt = rate_hz > 0 ? 1.0 / rate_hz : 1.0 / 30.0;
 
     // positions: frames 0..n-1 in P runs
@@ -313,16 +323,7 @@ struct HeadingFeatures {
     if (T.size() != n || n < 2) return false;
     for (int t = 0; t < n; ++t)
       if (T.frame(t).degenerate) return false;
-    const int D = dims();
-    for (int d = 0; d < D; ++d) out[d] = 0.0;
-    const int pj = parts * kJoints * 3;
-    double* pos = out;
-    double* vel = out + pj;
-    double* yaw = out + 2 * pj;
-    double* vert = yaw + parts;
-    double* vspeed = vert + parts;
-    double* speed = vspeed + parts;
-    double* travel = speed + parts * kJoints;
+    const auto [pos, vel, yaw, vert, vspeed, speed, travel] = zeroed_blocks(out);
     for (int c = 0; c < parts; ++c) {
       int a, b;
       run(n, c, a, b);
