@@ -23,7 +23,7 @@ option(PUPPETRY_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PUPPETRY_I
 option(PUPPETRY_INSTALL "Generate the install target" ${PUPPETRY_IS_TOP_LEVEL})
 option(PUPPETRY_SANITIZE "Build tests with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(PUPPETRY_TSAN "Build tests with ThreadSanitizer" OFF)
-option(PUPPETRY_BUILD_COMPILED "Build puppetry::compiled (src/: the default types instantiated once, the facade)" ON)
+option(PUPPETRY_BUILD_COMPILED "Build puppetry::compiled and puppetry::offline (src/: the default types instantiated once, the facade; the offline builders)" ON)
 option(PUPPETRY_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 option(PUPPETRY_PCH "Precompile the standard, Eigen, nlohmann-json and Catch2 headers of the tests, examples and benchmark (build speed only)" ${PUPPETRY_IS_TOP_LEVEL})
 option(PUPPETRY_TEST_SANITIZERS "Register the sanitizer trees (ASan+UBSan suite, TSan threads, fuzz regressions) as ctest tests" ${PUPPETRY_IS_TOP_LEVEL})
@@ -57,21 +57,33 @@ if(PUPPETRY_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
-# --- the optional compiled unit: puppetry::compiled --------------------------------------------
-# A static library from src/*.cpp (globbed): one TU per definitions block of the headers
-# (detail/header_only.hpp: the facade, the controller core, the offline builders, the model
-# reader/writer) and src/recognisers.cpp, the default recognisers instantiated once. The TUs
-# build in parallel. Linking it defines PUPPETRY_COMPILED: the headers then only declare those
-# functions, and the matching `extern template` declarations (include/puppetry/detail/compiled.hpp)
-# are on. The tests, examples and benchmarks link it (puppetry_use_compiled).
+# --- the optional compiled units: puppetry::compiled (runtime) and puppetry::offline ------------
+# Static libraries, ozz-animation's runtime/offline split (docs/building.md "The compiled units"):
+#   puppetry::compiled  src/compiled/*.cpp: what an engine links to drive a character from a saved
+#                       model: the Character facade, the default recognisers and searches
+#                       instantiated once, the controller core, the model file's reader/writer;
+#   puppetry::offline   src/offline/*.cpp: the offline builders (build_puppet, train_recogniser);
+#                       links puppetry::compiled.
+# One TU per group of definitions blocks (detail/header_only.hpp); the TUs build in parallel.
+# Linking either defines PUPPETRY_COMPILED: the headers then only declare those functions, and
+# the matching `extern template` declarations (include/puppetry/detail/compiled.hpp) are on, so a
+# program that calls build_puppet links puppetry::offline. The tests, examples and benchmarks
+# link both (puppetry_use_compiled).
 if(PUPPETRY_BUILD_COMPILED)
-  file(GLOB PUPPETRY_COMPILED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  file(GLOB PUPPETRY_COMPILED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/compiled/*.cpp)
+  file(GLOB PUPPETRY_OFFLINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/offline/*.cpp)
   list(SORT PUPPETRY_COMPILED_SOURCES)
+  list(SORT PUPPETRY_OFFLINE_SOURCES)
   add_library(puppetry_compiled STATIC ${PUPPETRY_COMPILED_SOURCES})
   add_library(puppetry::compiled ALIAS puppetry_compiled)
   set_target_properties(puppetry_compiled PROPERTIES EXPORT_NAME compiled OUTPUT_NAME puppetry
                         POSITION_INDEPENDENT_CODE ON)
+  add_library(puppetry_offline STATIC ${PUPPETRY_OFFLINE_SOURCES})
+  add_library(puppetry::offline ALIAS puppetry_offline)
+  set_target_properties(puppetry_offline PROPERTIES EXPORT_NAME offline OUTPUT_NAME puppetry_offline
+                        POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(puppetry_compiled PUBLIC puppetry)
+  target_link_libraries(puppetry_offline PUBLIC puppetry_compiled)
   if(TARGET puppetry_formats)
     target_link_libraries(puppetry_compiled PUBLIC puppetry_formats)
   elseif(TARGET puppetry_json)
@@ -79,9 +91,9 @@ if(PUPPETRY_BUILD_COMPILED)
   endif()
   target_compile_definitions(puppetry_compiled INTERFACE PUPPETRY_COMPILED=1)
   if(NOT PUPPETRY_IS_TOP_LEVEL)
-    set_target_properties(puppetry_compiled PROPERTIES EXCLUDE_FROM_ALL ON)  # built when linked
+    set_target_properties(puppetry_compiled puppetry_offline PROPERTIES EXCLUDE_FROM_ALL ON)  # built when linked
   endif()
-  list(APPEND PUPPETRY_INSTALL_TARGETS puppetry_compiled)
+  list(APPEND PUPPETRY_INSTALL_TARGETS puppetry_compiled puppetry_offline)
 endif()
 
 if(PUPPETRY_IS_TOP_LEVEL)
@@ -104,13 +116,14 @@ if(TARGET nlohmann_json::nlohmann_json)
   list(APPEND PUPPETRY_PCH_HEADERS <nlohmann/json.hpp>)
 endif()
 
-# Example programs, tools and benchmarks link puppetry::compiled when it is built (the tests do,
-# tests/CMakeLists.txt): they then see the offline builders' and the controller core's
-# declarations only and do not compile them again (detail/header_only.hpp, docs/building.md).
+# Example programs, tools and benchmarks link puppetry::offline (and so puppetry::compiled) when
+# they are built (the tests do, tests/CMakeLists.txt): they then see the offline builders' and the
+# controller core's declarations only and do not compile them again (detail/header_only.hpp,
+# docs/building.md).
 # With PUPPETRY_PCH they also reuse the programs' precompiled header.
 function(puppetry_use_compiled target)
-  if(TARGET puppetry::compiled)
-    target_link_libraries(${target} PRIVATE puppetry::compiled)
+  if(TARGET puppetry::offline)
+    target_link_libraries(${target} PRIVATE puppetry::offline)
   endif()
   if(TARGET puppetry_pch_programs)
     target_precompile_headers(${target} REUSE_FROM puppetry_pch_programs)

@@ -6,9 +6,11 @@
 #       as a program linking puppetry::compiled sees it: PUPPETRY_COMPILED defined, so the facade
 #       header only declares (detail/header_only.hpp) — target <= 3 s;
 #       and the same TU header-only (without the compiled unit: the facade defined inline);
-#   (b) the compiled unit itself: each src/*.cpp of puppetry::compiled (one TU per definitions
-#       block, detail/header_only.hpp) — target <= 15 s each; their CPU sum; and
-#   (c) the whole unit built as a build does, its TUs $(nproc) at a time: wall time.
+#   (b) the compiled units themselves, each TU of src/compiled/ (puppetry::compiled, the runtime:
+#       the facade, the default recognisers, the controller core, the model reader) and of
+#       src/offline/ (puppetry::offline, the offline builders), their CPU sums; and
+#   (c) each unit built as a build does, its TUs $(nproc) at a time: wall time — the runtime
+#       unit's target <= 15 s; then both units together.
 # Prints wall and CPU (user+sys) seconds and the load average before and after: on a shared
 # machine the CPU time is the comparable figure. Usage: scripts/compile-times.sh [build-dir] [tu.cpp]
 set -euo pipefail
@@ -36,14 +38,23 @@ echo "compiler: $("$CXX" --version | head -1); $(nproc) cores"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 measure "(a) drive a character, linking puppetry::compiled" -DPUPPETRY_COMPILED=1 -c "$TU" -o "$OUT/a.o"
 measure "    same TU without the compiled unit" -c "$TU" -o "$OUT/a0.o"
-total=0
-for src in "$ROOT"/src/*.cpp; do
-  measure "(b) compiled unit: src/$(basename "$src")" -c "$src" -o "$OUT/$(basename "$src").o"
-  total=$(echo "$total + $LAST_CPU" | bc)
+for unit in compiled offline; do
+  total=0
+  for src in "$ROOT"/src/$unit/*.cpp; do
+    measure "(b) $unit unit: src/$unit/$(basename "$src")" -c "$src" -o "$OUT/$unit.$(basename "$src").o"
+    total=$(echo "$total + $LAST_CPU" | bc)
+  done
+  echo "(b) $unit unit, all src/$unit/*.cpp: cpu $total s"
 done
-echo "(b) compiled unit, all src/*.cpp: cpu $total s"
-t0=$(date +%s.%N)
-ls "$ROOT"/src/*.cpp | xargs -P "$(nproc)" -I{} sh -c '"$0" "$@" -c {} -o "'"$OUT"'/$(basename {}).p.o"' "$CXX" "${FLAGS[@]}"
-t1=$(date +%s.%N)
-printf '(c) compiled unit, src/*.cpp %d at a time: wall %.1f s\n' "$(nproc)" "$(echo "$t1 - $t0" | bc)"
+parallel_build() {  # label, then the sources
+  local label="$1"; shift
+  local t0 t1
+  t0=$(date +%s.%N)
+  printf '%s\n' "$@" | xargs -P "$(nproc)" -I{} sh -c '"$0" "$@" -c {} -o "'"$OUT"'/p.$(basename {}).o"' "$CXX" "${FLAGS[@]}"
+  t1=$(date +%s.%N)
+  printf '(c) %-55s wall %6.1f s\n' "$label, $(nproc) TUs at a time" "$(echo "$t1 - $t0" | bc)"
+}
+parallel_build "compiled unit (src/compiled)" "$ROOT"/src/compiled/*.cpp
+parallel_build "offline unit (src/offline)" "$ROOT"/src/offline/*.cpp
+parallel_build "both units" "$ROOT"/src/compiled/*.cpp "$ROOT"/src/offline/*.cpp
 echo "load average after:  $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -31,8 +31,8 @@ function(puppetry_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES} $<TARGET_OBJECTS:puppetry_catch_main>)
   target_link_libraries(${T_NAME} PRIVATE puppetry::puppetry Catch2::Catch2 ${T_LIBS})
-  if(TARGET puppetry::compiled)  # the default types instantiated once, not in every test
-    target_link_libraries(${T_NAME} PRIVATE puppetry::compiled)
+  if(TARGET puppetry::offline)  # the default types and the builders compiled once, not in every test
+    target_link_libraries(${T_NAME} PRIVATE puppetry::offline)
   endif()
   target_include_directories(${T_NAME} PRIVATE ${PUPPETRY_SOURCE_DIR}/tests/support ${PUPPETRY_SOURCE_DIR}/examples)
   target_compile_definitions(${T_NAME} PRIVATE

@@ -3,7 +3,7 @@
 # also re-globs when a build starts), compiled as OBJECT libraries in the normal build.
 # With puppetry::compiled built, these TUs see what a program linking it sees (PUPPETRY_COMPILED:
 # declarations only, detail/header_only.hpp); each definitions block is compiled on its own by
-# its src/*.cpp, which includes just that block's header; and `puppetry_headers_header_only`
+# its src/compiled/*.cpp or src/offline/*.cpp; and `puppetry_headers_header_only`
 # compiles the umbrella header header-only (every block inline at once, as a user without the
 # library sees it).
 # Headers under include/puppetry/io/ link puppetry::json; headers named flann* link puppetry::flann.
@@ -16,7 +16,7 @@ file(GLOB_RECURSE _puppetry_headers CONFIGURE_DEPENDS RELATIVE ${PUPPETRY_SOURCE
      ${PUPPETRY_SOURCE_DIR}/include/puppetry/*.hpp)
 list(SORT _puppetry_headers)
 # detail/character_impl.hpp is the facade's definitions block, never included on its own: its
-# check is src/character.cpp (which includes <puppetry/character.hpp> with the block on).
+# check is src/compiled/character.cpp (which includes <puppetry/character.hpp> with the block on).
 list(REMOVE_ITEM _puppetry_headers puppetry/detail/character_impl.hpp)
 set(_tus_core)
 set(_tus_json)

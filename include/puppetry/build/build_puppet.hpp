@@ -35,7 +35,7 @@ std::shared_ptr<const PuppetModel> build_puppet(const PuppetSources& src, const 
 
 }  // namespace puppetry
 
-// The definitions (offline; compiled once in src/build_puppet.cpp when puppetry::compiled is linked).
+// The definitions (offline; compiled once in src/offline/build_puppet.cpp when puppetry::offline is linked).
 #if PUPPETRY_DEFINE(BUILD_PUPPET)
 #include <puppetry/build/puppet_model.hpp>
 #include <puppetry/build/puppet_sources.hpp>

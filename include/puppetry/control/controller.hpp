@@ -150,7 +150,7 @@ struct ControllerOptions {
 
 /// The recogniser-independent part of Controller<R>: retargeter, clip player, composer, action
 /// controller, filter, events and outputs. Its functions do not depend on R, so they are compiled
-/// once (block CONTROLLER: src/controller.cpp when puppetry::compiled is linked, inline otherwise)
+/// once (block CONTROLLER: src/compiled/controller.cpp when puppetry::compiled is linked, inline otherwise)
 /// rather than once per recogniser type; Controller<R> adds the recogniser and update().
 class ControllerCore {
  public:
@@ -343,7 +343,7 @@ class Controller : public ControllerCore {
 
 }  // namespace puppetry
 
-// The core's definitions (compiled once in src/controller.cpp when puppetry::compiled is linked).
+// The core's definitions (compiled once in src/compiled/controller.cpp when puppetry::compiled is linked).
 #if PUPPETRY_DEFINE(CONTROLLER)
 namespace puppetry {
 

@@ -1,4 +1,4 @@
-// The types puppetry::compiled (src/recognisers.cpp) instantiates once, declared `extern
+// The types puppetry::compiled (src/compiled/character.cpp) instantiates once, declared `extern
 // template` for translation units that link it (CMake defines PUPPETRY_COMPILED for them), so a
 // program does not instantiate the default recogniser and searches again (a program that drives
 // a character uses the Character facade, character.hpp, whose Controllers are compiled there).

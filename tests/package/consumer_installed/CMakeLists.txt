@@ -2,8 +2,8 @@
 cmake_minimum_required(VERSION 3.16)
 project(puppetry_consumer_installed LANGUAGES CXX)
 
-find_package(puppetry 0.1 CONFIG REQUIRED COMPONENTS json formats compiled)
-foreach(t puppetry::puppetry puppetry::json puppetry::formats puppetry::compiled)
+find_package(puppetry 0.1 CONFIG REQUIRED COMPONENTS json formats compiled offline)
+foreach(t puppetry::puppetry puppetry::json puppetry::formats puppetry::compiled puppetry::offline)
   if(NOT TARGET ${t})
     message(FATAL_ERROR "find_package(puppetry) did not define ${t}")
   endif()
@@ -25,7 +25,7 @@ find_package(puppetry CONFIG QUIET COMPONENTS flann)
 if(puppetry_FOUND AND NOT TARGET puppetry::flann)
   message(FATAL_ERROR "find_package(puppetry COMPONENTS flann) succeeded without puppetry::flann")
 endif()
-find_package(puppetry CONFIG REQUIRED COMPONENTS json formats compiled)  # restore puppetry_FOUND
+find_package(puppetry CONFIG REQUIRED COMPONENTS json formats compiled offline)  # restore puppetry_FOUND
 
 add_executable(core_only ${COMMON}/core_only.cpp)
 target_link_libraries(core_only PRIVATE puppetry::puppetry)
@@ -43,7 +43,7 @@ target_link_libraries(drive_compiled PRIVATE puppetry::compiled)
 # puppetry-puppet's (examples/tutorials/check_embed.cmake: within 1 point).
 if(EMBED_SOURCE)
   add_executable(readme_embed ${EMBED_SOURCE})
-  target_link_libraries(readme_embed PRIVATE puppetry::formats puppetry::compiled)
+  target_link_libraries(readme_embed PRIVATE puppetry::formats puppetry::offline)  # build_puppet + Character
 endif()
 add_custom_target(run_consumer COMMAND core_only COMMAND with_json COMMAND formats COMMAND drive_compiled
                   DEPENDS core_only with_json formats drive_compiled)
