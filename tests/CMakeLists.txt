@@ -13,10 +13,20 @@ if(NOT MSVC)
   target_compile_options(puppetry_catch_main PRIVATE -O0)
 endif()
 
+# The test executables' own code is compiled at -O1 whatever the build type (the compiled units,
+# the example programs the tests run and the benchmark keep the build type's -O3): tests check
+# behaviour, not speed, and without -ffast-math the results are the same bits at any level
+# (docs/building.md "The test suite": tests/eval's unity TU 29.5 -> 19.3 s CPU, its run
+# 12.7 -> 13.3 s). -DPUPPETRY_TEST_OPTIMIZE= keeps the build type's level.
+set(PUPPETRY_TEST_OPTIMIZE "$<$<NOT:$<CXX_COMPILER_ID:MSVC>>:-O1>" CACHE STRING
+    "Optimisation flags of the test executables' own code (empty: the build type's)")
+
 # With PUPPETRY_PCH every test executable reuses one precompiled header: the programs' headers
-# (top-level CMakeLists.txt) and Catch2.
+# (top-level CMakeLists.txt) and Catch2 (compiled with the tests' flags: a PCH is only reused by
+# TUs compiled as it was).
 if(PUPPETRY_PCH)
   puppetry_add_pch(puppetry_pch_tests LIBS Catch2::Catch2 HEADERS <catch2/catch.hpp>)
+  target_compile_options(puppetry_pch_tests PRIVATE ${PUPPETRY_TEST_OPTIMIZE})
 endif()
 
 # Each test executable is one unity translation unit (PUPPETRY_TEST_UNITY, on by default): the
@@ -42,6 +52,7 @@ function(puppetry_add_test)
   if(NOT MSVC)
     target_compile_options(${T_NAME} PRIVATE -Wall -Wextra)
   endif()
+  target_compile_options(${T_NAME} PRIVATE ${PUPPETRY_TEST_OPTIMIZE})
   if(PUPPETRY_TEST_UNITY)
     set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
