@@ -222,6 +222,7 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
       rm->config.contrast_thresholds = !rm->config.contrast_thresholds;
       rm->config.contrast_miss = 0.03;
       rm->config.contrast_low = 0.25;
+      rm->config.travel_sd_floor += 0.05;
       edited.recogniser_model = rm;
       const std::string edited_file = (dir / "edited.puppet").string();
       save_puppet_model(edited, edited_file);
@@ -231,6 +232,7 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
       CHECK(back->recogniser_model->config.contrast_thresholds == rm->config.contrast_thresholds);  // version 5
       CHECK(back->recogniser_model->config.contrast_miss == rm->config.contrast_miss);
       CHECK(back->recogniser_model->config.contrast_low == rm->config.contrast_low);
+      CHECK(back->recogniser_model->config.travel_sd_floor == rm->config.travel_sd_floor);  // version 6
     }
     const Performer perf = demo_performer();
     auto run = [&](const PuppetModel& m) {

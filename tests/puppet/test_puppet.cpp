@@ -502,6 +502,7 @@ std::vector<double> lags(const nlohmann::json& tl, const std::vector<TruthRow>& 
 struct DemoLatency {
   std::size_t changes = 0, reached = 0;
   double median = 1e9, steady_changes = 0, steady_seconds = 0, agreement = 0, walk_wave = 0, jump = 0;
+  int raw_jump_low = 0, raw_jump_high = 0;  ///< the recogniser's raw frames of each jump in the jump row
 };
 DemoLatency demo_latency(const fs::path& database, const fs::path& out) {
   const fs::path demo = fs::path(PUPPETRY_SOURCE_DIR) / "data" / "demo";
@@ -540,10 +541,18 @@ DemoLatency demo_latency(const fs::path& database, const fs::path& out) {
     if (s["t0"].get<double>() == 11.0) d.walk_wave = s["parts_agree"].get<double>();  // HC walk_forward + right arm
     if (s["motion"] == "jump_low") d.jump = s["agree"].get<double>();
   }
+  for (const auto& r : truth)
+    if (r.motion == "jump_low")
+      for (const auto& e : tl) {
+        const double t = e["t"].get<double>();
+        if (t < r.t0 - 1e-6 || t >= r.t1 - 1e-6 || e["raw_mode"] == "DM") continue;
+        d.raw_jump_low += e["raw_motion"] == "jump_low";
+        d.raw_jump_high += e["raw_motion"] == "jump_high";
+      }
   WARN(database.string() << ": " << d.reached << " of " << d.changes << " changes reached, median lag " << d.median << " s; "
                          << d.steady_changes << " decided changes in " << d.steady_seconds << " s of steady input; agreement "
                          << 100 * d.agreement << " %, walk-and-wave (exact parts) " << 100 * d.walk_wave << " %, jump "
-                         << 100 * d.jump << " %");
+                         << 100 * d.jump << " % (raw jump_low : jump_high frames " << d.raw_jump_low << " : " << d.raw_jump_high << ")");
   return d;
 }
 }  // namespace
@@ -561,6 +570,7 @@ TEST_CASE("lag of the decided changes on the demo, and at most one change per 3 
   // the jump row as the performer jumps (crouch to recovery, labelled as the database's jump
   // clips are, docs/latency.md "The jump segment"): measured 81.2 % (48.9 % on the old 3 s row)
   CHECK(d.jump >= 0.75);
+  CHECK(d.raw_jump_low >= 4 * d.raw_jump_high);  // measured 42 : 0 frames (41 : 1 before the travel sd floor)
 }
 
 TEST_CASE("lag of the decided changes on the demo with the CMU database", "[puppet][latency][cmu]") {
@@ -572,7 +582,11 @@ TEST_CASE("lag of the decided changes on the demo with the CMU database", "[pupp
   CHECK(d.steady_changes <= d.steady_seconds / 3.0);  // measured 0 in 31 s
   CHECK(d.agreement >= 0.85);                         // measured 86.8 % (83.9 % on the old jump labels)
   CHECK(d.walk_wave >= 0.8);                          // measured 99.5 %
-  // measured 41.7 %: under the issue's 75 % -- the raw output alternates jump_low / jump_high
-  // through the jump (23 / 14 frames of the row), docs/latency.md; either jump: 75 % of the row
-  CHECK(d.jump >= 0.4);
+  // the jump row: measured 62.5 % (41.7 % before the travel block's sd floor and one-shots taken
+  // as MC; the issue's 75 % is not reached: the CMU clips label a jump's crouch idle, so the raw
+  // jump starts 0.47 s into the row), docs/latency.md "The jump row with the CMU clips"
+  CHECK(d.jump >= 0.55);
+  // the raw output no longer alternates jump_low / jump_high through the flight: measured 30 : 3
+  // frames (23 : 14 with the degenerate travel scale)
+  CHECK(d.raw_jump_low >= 4 * d.raw_jump_high);
 }

@@ -29,6 +29,7 @@ inline RecogniserConfig puppet_recogniser_config(bool with_performer_examples) {
     c = performer_recogniser_config();
     c.dm_out_parts = 3;
     c.speed_weight = 0.5;
+    c.travel_sd_floor = 0.1;  // the demo's in-place training sets: travel sd ~2 mm/s (docs/latency.md)
   }
   return c;
 }

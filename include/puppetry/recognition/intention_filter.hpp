@@ -18,6 +18,9 @@
 //                    motion for `confirm_one_shot` within the last `one_shot_span`, as the
 //                    one-shot motion shown longest there (a window on a jump flickers between
 //                    the jumps); a held one-shot is replaced by another only after min_dwell.
+//                    It is taken as MC (`one_shot_mc`): a jump is the clip's whole body, and the
+//                    parts a transitional state had out (a crouch reads "HC idle, four limbs")
+//                    would otherwise be kept through the jump (motion first).
 // Within the held state, clip / clip_time / distance pass through from the raw intention while
 // the raw motion is the held one. Disabled (options.enabled = false) it passes everything through.
 // No allocation.
@@ -44,6 +47,7 @@ struct IntentionFilterOptions {
   double refine_confirm = 0.1;    ///< s, confirm of a change that keeps the motion (mode / parts only)
   double refine_dwell = 0.2;      ///< s, min_dwell before such a change
   double hc_from_dm = 0.4;        ///< s an exact HC must persist to be taken from DM
+  bool one_shot_mc = true;        ///< a one-shot is taken as MC (else with the held performer parts, as motion first)
 };
 
 class IntentionFilter {
@@ -92,7 +96,8 @@ class IntentionFilter {
         r.clip = -1;
         r.db_clip = -1;
       }
-      as_new_motion(r);
+      if (opt_.one_shot_mc) as_mc(r);
+      else as_new_motion(r);
       if (total - dt + 1e-9 >= opt_.confirm_one_shot) return take(r);
     } else if (opt_.motion_first && raw.mode == Mode::HC && m != cur_m && current_.mode != Mode::DM) {
       as_new_motion(r);
@@ -146,6 +151,13 @@ class IntentionFilter {
     r.user_parts = keep;
     r.g_mc = static_cast<JointMask>(r.g_mc | (r.g_u & ~joints));
     r.g_u = static_cast<JointMask>(r.g_u & joints);
+  }
+  /// The raw motion as MC (every joint the clip's).
+  static void as_mc(Intention& r) {
+    r.mode = Mode::MC;
+    r.user_parts = 0;
+    r.g_mc = static_cast<JointMask>(r.g_mc | r.g_u);
+    r.g_u = 0;
   }
   bool is_shot(int m) const { return m >= 0 && m < 64 && ((one_shot_ >> m) & 1u); }
   void remember(int m, double dt) {

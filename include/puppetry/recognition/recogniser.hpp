@@ -146,6 +146,15 @@ struct RecogniserConfig {
   double contrast_miss = 0.02; ///< share of spliced parts the threshold may leave inside
   double contrast_low = 0.3;   ///< lowest quantile of the genuine distances the threshold may take
   double contrast_high = 0.75; ///< highest (the default `percentile`: never looser than it)
+  /// Floor (m/s) of the root travel block's standard deviation when travel_weight > 0 (0 = none,
+  /// the default): its scale is travel_weight / max(sd, travel_sd_floor). On a training set where
+  /// almost nothing travels (database mocap in place, performers on the spot) the pooled sd is
+  /// ~1.4-2 mm/s, so 3 cm/s of torso travel beyond the dead zone (a performer leaning into a
+  /// jump's crouch) is ~650 sd and outweighs every other feature: the nearest windows are then the
+  /// few training windows that travel at all (docs/latency.md "The jump row with the CMU
+  /// clips"). Real walks in training (Kinect examples) give 0.08-0.09 m/s, tracker copies
+  /// 0.9 m/s. puppet_recogniser_config() with performer examples sets 0.1.
+  double travel_sd_floor = 0.0;
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
   /// both arms with the head.
@@ -185,6 +194,7 @@ struct RecogniserConfig {
     if (search_every < 1) throw Error("RecogniserConfig: search_every must be >= 1");
     if (!(root_weight >= 0) || !std::isfinite(root_weight)) throw Error("RecogniserConfig: root_weight must be >= 0");
     if (!(travel_weight >= 0) || !std::isfinite(travel_weight)) throw Error("RecogniserConfig: travel_weight must be >= 0");
+    if (!(travel_sd_floor >= 0) || !std::isfinite(travel_sd_floor)) throw Error("RecogniserConfig: travel_sd_floor must be >= 0");
     if (!(step_quantile >= 0 && step_quantile <= 0.5)) throw Error("RecogniserConfig: step_quantile must be in [0, 0.5]");
     if (part_pool < 0 || part_pool > 256) throw Error("RecogniserConfig: part_pool must be in 0..256");
     if (part_subwindows < 1 || part_subwindows > 8) throw Error("RecogniserConfig: part_subwindows must be in 1..8");
@@ -685,6 +695,23 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
   std::vector<int> block_of(static_cast<std::size_t>(D));
   for (int d = 0; d < D; ++d) block_of[d] = db.features.block_of(d);
   std::vector<double> w = {1.0, 1.0, cfg.root_weight, cfg.root_weight, cfg.vspeed_weight, cfg.speed_weight, cfg.travel_weight};
+  if (cfg.travel_weight > 0 && cfg.travel_sd_floor > 0) {
+    // the travel block's pooled sd (as FeatureSpace::fit pools it) counts as at least the floor:
+    // fit's scale weight / sd becomes travel_weight / max(sd, travel_sd_floor)
+    double var = 0;
+    int dims = 0;
+    for (int d = 0; d < D; ++d) {
+      if (block_of[static_cast<std::size_t>(d)] != kBlockTravel) continue;
+      double m = 0, v = 0;
+      for (int c : cols) m += db.raw(d, c);
+      m /= static_cast<double>(cols.size());
+      for (int c : cols) v += (db.raw(d, c) - m) * (db.raw(d, c) - m);
+      var += v / static_cast<double>(cols.size());
+      ++dims;
+    }
+    const double sd = dims > 0 ? std::sqrt(var / dims) : 0.0;
+    if (sd > 1e-9 && sd < cfg.travel_sd_floor) w[kBlockTravel] = cfg.travel_weight * sd / cfg.travel_sd_floor;
+  }
   M.space.fit(db.raw, cols, block_of, w, cfg.per_block_scale, cfg.pca_dims);
   const int n = static_cast<int>(cols.size());
   M.Z.resize(D, n);
