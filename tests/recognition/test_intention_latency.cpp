@@ -156,6 +156,34 @@ TEST_CASE("intention filter latency: a jump flickering between two one-shot moti
   for (int k = 0; k < 9; ++k) CHECK(f.update(mc(seq[k]), kDt).motion == 4);
 }
 
+// The demo's jump with the CMU database (docs/latency.md "The jump row with the CMU clips"): the
+// crouch reads "HC idle, four limbs out" long enough to be taken as a refinement, then the raw
+// output shows the jump as HC with both arms out. Kept with the held parts (motion first), the
+// jump was decided HC jump_low + arms until the raw output had shown MC for refine_confirm.
+TEST_CASE("intention filter latency: a one-shot after a transitional HC state is taken as MC", "[filter][latency]") {
+  const BodyPartMask limbs = BodyPartMask(kArms | (1u << kBodyLeftLeg) | (1u << kBodyRightLeg));
+  for (const bool one_shot_mc : {true, false}) {
+    IntentionFilterOptions o;
+    o.one_shot_mc = one_shot_mc;
+    IntentionFilter f(o, (std::uint64_t(1) << 4) | (std::uint64_t(1) << 5));
+    for (int k = 0; k < 60; ++k) f.update(mc(0), kDt);
+    for (int k = 0; k < 8; ++k) f.update(hc(0, limbs), kDt);
+    REQUIRE(f.current().mode == Mode::HC);  // the crouch, as a refinement of idle
+    REQUIRE(f.current().user_parts == limbs);
+    int k = 0;
+    while (f.update(hc(4, kArms), kDt).motion != 4 && k < 30) ++k;
+    CHECK(k * kDt <= o.confirm_one_shot + 2 * kDt);
+    if (one_shot_mc) {
+      CHECK(f.current().mode == Mode::MC);
+      CHECK(f.current().user_parts == 0);
+      CHECK(f.current().g_u == 0);
+    } else {
+      CHECK(f.current().mode == Mode::HC);  // the held parts the raw output still shows
+      CHECK(f.current().user_parts == kArms);
+    }
+  }
+}
+
 TEST_CASE("intention filter latency: from DM a hybrid needs hc_from_dm of itself", "[filter][latency]") {
   IntentionFilter f;
   for (int k = 0; k < 60; ++k) f.update(Intention{}, kDt);
