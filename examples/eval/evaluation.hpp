@@ -401,6 +401,7 @@ inline Scores evaluate(LoadedData& data, const Options& opt) {
     s.training_windows += static_cast<long>(f.train.size());
     if (opt.method == Method::Default) {
       auto trained = std::make_shared<RecogniserModel>(train_recogniser(db, f.train, opt.config));
+      performer_step_floors(*trained, db, data.performer_clip);  // the step floors of motions with examples (--mimicry)
       if (opt.performer_thresholds && data.has_performer_clips())
         calibrate_performer_thresholds(*trained, db, data.performer_clip, opt.performer_percentile);
       std::shared_ptr<const RecogniserModel> model = trained;
@@ -582,6 +583,7 @@ inline HybridScores evaluate_hybrid(LoadedData& data, const RecogniserConfig& cf
     }
     if (train.empty()) continue;
     auto trained = std::make_shared<RecogniserModel>(train_recogniser(db, train, cfg));
+    performer_step_floors(*trained, db, data.performer_clip);
     if (data.has_performer_clips()) calibrate_performer_thresholds(*trained, db, data.performer_clip);
     Recogniser<> rec{std::shared_ptr<const RecogniserModel>(trained)};
     const double step = double(hw.size()) / per_clip;
@@ -691,6 +693,7 @@ inline StreamScores evaluate_stream(LoadedData& data, const RecogniserConfig& cf
     }
     if (train.empty()) continue;
     auto trained = std::make_shared<RecogniserModel>(train_recogniser(db, train, cfg));
+    performer_step_floors(*trained, db, data.performer_clip);
     if (data.has_performer_clips()) calibrate_performer_thresholds(*trained, db, data.performer_clip);
     Recogniser<> rec{std::shared_ptr<const RecogniserModel>(trained)};
     for (std::size_t c = 0; c < db.clips.size(); ++c) {

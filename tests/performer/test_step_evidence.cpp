@@ -97,9 +97,11 @@ TEST_CASE("step evidence: Recogniser::push allocates nothing and the stillest mo
 
 // Two folds (s01, s04) of the Kinect leave-one-subject-out evaluation, filtered, measured
 // 2026-12-18 (#4): standing arm waves after 1.2 s -> legs idle 31.4 % by default, 84.1 % with
-// step_quantile 0.35; waves 86.7 -> 90.9 %, jogging 96.9 % both, walks 86.5 % both, standing
-// idle 85.3 -> 85.5 % (all 7 folds: docs/performer-space.md, legs idle 44.7 -> 91.6 %). The
-// floors are under the measured figures; 0.35 was chosen on this evaluation.
+// step_quantile 0.35 and clip floors; waves 86.7 -> 90.9 %, jogging 96.9 % both, walks 86.5 %
+// both, standing idle 85.3 -> 85.5 %. #5: walk_forward's and run_forward's floors from the
+// MIMICRY examples (performer_step_floors): legs idle 80.5 % (all 7 folds: docs/performer-space.md,
+// 44.7 -> 83.9 %, target 90 %). The floors are under the measured figures; 0.35 was chosen on
+// this evaluation.
 TEST_CASE("Kinect: step evidence keeps the legs of standing wavers idle (two folds)", "[performer][data][step]") {
   PUPPETRY_REQUIRE_KINECT_AND_CMU();
   using namespace puppetry;
@@ -115,10 +117,68 @@ TEST_CASE("Kinect: step evidence keeps the legs of standing wavers idle (two fol
   const auto& s = step.total;
   INFO("legs idle: default " << b.wave_legs_idle[F].share() << ", step evidence " << s.wave_legs_idle[F].share() << " of " << s.wave_legs_idle[F].n);
   REQUIRE(s.wave_legs_idle[F].n == 440);
-  CHECK(s.wave_legs_idle[F].share() >= 0.80);                              // measured 84.1 % (target 90 %: all 7 folds 91.6 %)
-  CHECK(s.wave_legs_idle[F].share() >= b.wave_legs_idle[F].share() + 0.45);  // measured +52.7 points
+  CHECK(s.wave_legs_idle[F].share() >= 0.78);                              // measured 80.5 % (target 90 %: all 7 folds 83.9 %)
+  CHECK(s.wave_legs_idle[F].share() >= b.wave_legs_idle[F].share() + 0.45);  // measured +49.1 points
   CHECK(s.wave_arm[F].share() >= b.wave_arm[F].share());                    // 86.7 -> 90.9 %
   CHECK(s.jog_run[F].share() >= b.jog_run[F].share() - 1e-9);               // 96.9 % both
   CHECK(s.walk_walk[F].share() >= b.walk_walk[F].share() - 1e-9);           // 86.5 % both
   CHECK(s.stand_idle[F].share() >= b.stand_idle[F].share() - 1e-9);         // 85.3 -> 85.5 %
+}
+
+namespace {
+// step_ev_legs plus a seeded tracker jitter of `noise` metres on every joint (the demo's 4 mm)
+std::vector<puppetry::TrackerFrame> step_ev_noisy_legs(bool anti, double amp, double noise, unsigned seed, int n) {
+  auto out = step_ev_legs(anti, amp, 1.5, n, 30.0);
+  unsigned s = seed;
+  const auto u = [&s]() { s = s * 1664525u + 1013904223u; return (s >> 8) * (1.0 / 16777216.0) - 0.5; };
+  for (auto& f : out)
+    for (int j = 0; j < puppetry::kTrackerJointCount; ++j) f.position[j] += 2.0 * noise * Eigen::Vector3d(u(), u(), u());
+  return out;
+}
+}  // namespace
+
+TEST_CASE("step floors from performer examples pass an on-the-spot walk that the clip floor rejects", "[performer][step]") {
+  using namespace puppetry;
+  RecogniserConfig cfg;
+  cfg.window_ms = 256.0;
+  cfg.step_quantile = 0.35;
+  const std::vector<std::string> motions = {"idle", "walk_forward"};
+  MotionDatabase<HeadingFeatures> db(motions, HeadingFeatures(cfg.parts), 30.0);
+  // database clips: a still stand and full-stride walks (legs 0.1 m apart at 1.5 Hz, ~0.47 m/s)
+  for (int s = 0; s < 2; ++s) {
+    db.add_frames("idle_" + std::to_string(s), "s" + std::to_string(s), 0, step_ev_legs(false, 0.02, 0.5, 90, 30.0));
+    db.add_frames("walk_" + std::to_string(s), "s" + std::to_string(s), 1, step_ev_legs(true, 0.1, 1.5, 90, 30.0));
+  }
+  // performer examples: standing and walking on the spot (0.03 m strides) with 4 mm jitter
+  const int first_example = static_cast<int>(db.clips.size());
+  for (int s = 0; s < 2; ++s) {
+    db.add_frames("take_idle_" + std::to_string(s), "p" + std::to_string(s), 0, step_ev_noisy_legs(false, 0.0, 0.004, 11u + s, 90));
+    db.add_frames("take_walk_" + std::to_string(s), "p" + std::to_string(s), 1, step_ev_noisy_legs(true, 0.03, 0.004, 21u + s, 90));
+  }
+  std::vector<std::uint8_t> example(db.clips.size(), 0);
+  for (std::size_t c = static_cast<std::size_t>(first_example); c < example.size(); ++c) example[c] = 1;
+  db.build_windows(FeatureWindow::frames_for(cfg.window_ms, 30.0));
+  std::vector<int> train(db.windows.size());
+  for (std::size_t w = 0; w < train.size(); ++w) train[w] = static_cast<int>(w);
+  RecogniserModel model = train_recogniser(db, train, cfg);
+  REQUIRE(model.step_floor.size() == 2);
+  const double clip_floor = model.step_floor[1];
+  // a new on-the-spot walk and a new stand (other seeds), one window each
+  const int W = FeatureWindow::frames_for(cfg.window_ms, 30.0);
+  const auto walk = step_ev_noisy_legs(true, 0.03, 0.004, 99u, W);
+  const auto stand = step_ev_noisy_legs(false, 0.0, 0.004, 98u, W);
+  auto at = [](const std::vector<TrackerFrame>& v) { return [&v](int i) -> const TrackerFrame& { return v[static_cast<std::size_t>(i)]; }; };
+  const double s_walk = step_speed(at(walk), W, 30.0), s_stand = step_speed(at(stand), W, 30.0);
+  INFO("clip floor " << clip_floor << ", on-the-spot walk " << s_walk << ", stand " << s_stand);
+  CHECK(clip_floor > s_walk);  // full strides: the clip floor rejects the on-the-spot walk
+  CHECK(performer_step_floors(model, db, example) == 2);
+  INFO("example floor " << model.step_floor[1]);
+  CHECK(model.step_floor[0] == 0.0);         // idle: the stillest motion with examples
+  CHECK(model.step_floor[1] < s_walk);       // the examples' floor passes it
+  CHECK(model.step_floor[1] > s_stand);      // and still rejects a standing performer's jitter
+  // no example of a motion: its clip floor stays
+  std::vector<std::uint8_t> none(db.clips.size(), 0);
+  RecogniserModel clip_only = train_recogniser(db, train, cfg);
+  CHECK(performer_step_floors(clip_only, db, none) == 0);
+  CHECK(clip_only.step_floor[1] == clip_floor);
 }

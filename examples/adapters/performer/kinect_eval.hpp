@@ -188,7 +188,7 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
       }
       tracker_clips = add_tracker_copies(db, tm, opt.tracker_copies);
     }
-    std::vector<std::uint8_t> perf(db.clips.size(), 0);
+    std::vector<std::uint8_t> perf(db.clips.size(), 0), examples;
     for (int c : tracker_clips) perf[static_cast<std::size_t>(c)] = 1;
     if (opt.examples) {
       ExampleOptions eo;
@@ -196,12 +196,15 @@ inline KinectResult evaluate_kinect(const MotionDatabase<HeadingFeatures>& cmu, 
       auto added = add_mimicry_examples(db, set, res.calibrations, [&](const std::string& s) { return s != subject; }, eo, so, stabilise);
       perf.resize(db.clips.size(), 0);
       for (int c : added) perf[static_cast<std::size_t>(c)] = 1;
+      examples.assign(db.clips.size(), 0);
+      for (int c : added) examples[static_cast<std::size_t>(c)] = 1;
     }
     db.build_windows(W);
     std::vector<int> train;
     for (int w = 0; w < static_cast<int>(db.windows.size()); ++w)
       if (db.windows[static_cast<std::size_t>(w)].label >= 0) train.push_back(w);
     auto model = std::make_shared<RecogniserModel>(train_recogniser(db, train, opt.config));
+    performer_step_floors(*model, db, examples);
     if ((opt.examples || opt.tracker_model) && opt.performer_thresholds)
       calibrate_performer_thresholds(*model, db, perf, opt.threshold_percentile, opt.threshold_slack);
     Recogniser<> rec(model);

@@ -185,6 +185,7 @@ PUPPETRY_FUNC std::shared_ptr<const PuppetModel> build_puppet(const PuppetSource
 
   // Performer takes, in the recogniser's runtime space.
   std::vector<std::uint8_t> performer_clip;
+  std::vector<std::uint8_t> example_clip;  // every take's clips (the step floors: performer_step_floors)
   for (const PerformerTake& t : src.takes) {
     TakeReport r;
     r.name = t.name;
@@ -211,7 +212,9 @@ PUPPETRY_FUNC std::shared_ptr<const PuppetModel> build_puppet(const PuppetSource
       added.insert(added.end(), c.begin(), c.end());
     }
     performer_clip.resize(db.clips.size(), 0);
+    example_clip.resize(db.clips.size(), 0);
     for (int k : added) {
+      example_clip[static_cast<std::size_t>(k)] = 1;
       const DatabaseClip& clip = db.clips[static_cast<std::size_t>(k)];
       if (t.calibrate_thresholds) performer_clip[static_cast<std::size_t>(k)] = 1;
       ++r.clips;
@@ -257,6 +260,7 @@ PUPPETRY_FUNC std::shared_ptr<const PuppetModel> build_puppet(const PuppetSource
     for (int w = 0; w < static_cast<int>(db.windows.size()); ++w)
       if (db.windows[static_cast<std::size_t>(w)].label >= 0) train.push_back(w);
     auto rm = std::make_shared<RecogniserModel>(train_recogniser(db, train, cfg));
+    performer_step_floors(*rm, db, example_clip);
     if (std::find(performer_clip.begin(), performer_clip.end(), 1) != performer_clip.end()) {
       if (tracker_space)
         calibrate_performer_thresholds(*rm, db, performer_clip, config.tracker_space.percentile, config.tracker_space.slack, 2000, -1.0,

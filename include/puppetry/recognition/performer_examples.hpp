@@ -15,6 +15,7 @@
 //   teach()                        the same for "a few seconds of one motion from any source"
 //   calibrate_performer_thresholds() per-part thresholds of a trained model recomputed from the
 //                                  tracker windows only (across subjects)
+//   performer_step_floors()        the step evidence's per-motion floors from the examples
 //   PartHysteresis                 ~0.5 s hysteresis per body part on the DM / HC decision
 #pragma once
 
@@ -277,6 +278,57 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
         M.threshold(c, p) = slack * detail::quantile(samples[static_cast<std::size_t>(p)], percentile);
         M.dm_threshold(c, p) = slack * detail::quantile(samples[static_cast<std::size_t>(p)], dm_percentile);
       }
+    ++done;
+  }
+  return done;
+}
+
+/// Step floors from performer-space examples (issue 12, RecogniserConfig::step_quantile; offline,
+/// after train_recogniser): the motions with at least `min_windows` training windows from clips
+/// marked in `example_clip` (MIMICRY / teach / mimicry.jsonl takes: people mimicking the motion in
+/// front of a sensor, e.g. walking on the spot; not the simulated tracker copies of database
+/// clips) get their floor from those windows instead of the database clips': with s_c the median
+/// step speed of motion c's examples and r the stillest such motion (lowest median), the floor is
+/// the midpoint (s_r + s_c) / 2 — the legs step more like the motion than like standing, whatever
+/// the sensor's noise adds to both — and 0 for r and for every motion with s_c at most the 90th
+/// percentile of r's windows (its legs do not step: idle beside a jump). Clip-quantile floors
+/// (train_recogniser) stay for the motions without examples. Measured (docs/performer-space.md):
+/// the demo's on-the-spot walk (0.27 m/s) against walk_forward's 0.23 instead of 0.29 / 0.56 m/s.
+/// Nothing when the model has no floors or fewer than one motion has examples. Returns the
+/// motions whose floor was set.
+template <class Features>
+int performer_step_floors(RecogniserModel& M, const MotionDatabase<Features>& db, const std::vector<std::uint8_t>& example_clip,
+                          int min_windows = 10) {
+  if (M.step_floor.empty()) return 0;
+  const int I = M.motion_count();
+  std::vector<std::vector<double>> v(static_cast<std::size_t>(I));
+  for (int c = 0; c < I; ++c) {
+    for (int i = M.class_begin[static_cast<std::size_t>(c)]; i < M.class_end[static_cast<std::size_t>(c)]; ++i) {
+      const int k = M.clip[static_cast<std::size_t>(i)];
+      if (k < 0 || k >= static_cast<int>(example_clip.size()) || !example_clip[static_cast<std::size_t>(k)]) continue;
+      const WindowInfo& wi = db.windows[static_cast<std::size_t>(M.db_window[static_cast<std::size_t>(i)])];
+      const DatabaseClip& clip = db.clips[static_cast<std::size_t>(wi.clip)];
+      v[static_cast<std::size_t>(c)].push_back(step_speed([&](int t) -> const TrackerFrame& { return clip.frames[static_cast<std::size_t>(wi.first + t)]; },
+                                                          wi.last - wi.first + 1, db.rate));
+    }
+    if (static_cast<int>(v[static_cast<std::size_t>(c)].size()) < min_windows) v[static_cast<std::size_t>(c)].clear();
+  }
+  // the stillest motion with examples (lowest median): the legs of a performer not stepping
+  int ref = -1;
+  std::vector<double> med(static_cast<std::size_t>(I), 0.0);
+  for (int c = 0; c < I; ++c) {
+    if (v[static_cast<std::size_t>(c)].empty()) continue;
+    med[static_cast<std::size_t>(c)] = detail::quantile(v[static_cast<std::size_t>(c)], 0.5);
+    if (ref < 0 || med[static_cast<std::size_t>(c)] < med[static_cast<std::size_t>(ref)]) ref = c;
+  }
+  if (ref < 0) return 0;
+  const double ref_hi = detail::quantile(v[static_cast<std::size_t>(ref)], 0.9);
+  int done = 0;
+  for (int c = 0; c < I; ++c) {
+    if (v[static_cast<std::size_t>(c)].empty()) continue;
+    // no floor for a motion whose legs step no more than the stillest's (idle beside a jump)
+    const double m = med[static_cast<std::size_t>(c)];
+    M.step_floor[static_cast<std::size_t>(c)] = c == ref || m <= ref_hi ? 0.0 : 0.5 * (med[static_cast<std::size_t>(ref)] + m);
     ++done;
   }
   return done;
