@@ -294,8 +294,9 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
 /// percentile of r's windows (its legs do not step: idle beside a jump). Clip-quantile floors
 /// (train_recogniser) stay for the motions without examples. Measured (docs/performer-space.md):
 /// the demo's on-the-spot walk (0.27 m/s) against walk_forward's 0.23 instead of 0.29 / 0.56 m/s.
-/// Nothing when the model has no floors or fewer than one motion has examples. Returns the
-/// motions whose floor was set.
+/// Example windows whose root travels are not samples (the runtime exempts them: a real walk
+/// toward the sensor, the UTKinect walks). Nothing when the model has no floors or no motion has
+/// examples. Returns the motions whose floor was set.
 template <class Features>
 int performer_step_floors(RecogniserModel& M, const MotionDatabase<Features>& db, const std::vector<std::uint8_t>& example_clip,
                           int min_windows = 10) {
@@ -306,7 +307,12 @@ int performer_step_floors(RecogniserModel& M, const MotionDatabase<Features>& db
     for (int i = M.class_begin[static_cast<std::size_t>(c)]; i < M.class_end[static_cast<std::size_t>(c)]; ++i) {
       const int k = M.clip[static_cast<std::size_t>(i)];
       if (k < 0 || k >= static_cast<int>(example_clip.size()) || !example_clip[static_cast<std::size_t>(k)]) continue;
-      const WindowInfo& wi = db.windows[static_cast<std::size_t>(M.db_window[static_cast<std::size_t>(i)])];
+      const int w = M.db_window[static_cast<std::size_t>(i)];
+      // a window whose root travels is exempt at runtime (Recogniser::steps_enough): not a sample
+      bool travels = false;
+      for (int q = 0; q < M.features.parts && w < db.raw.cols(); ++q) travels = travels || db.raw(M.features.dims() - 1 - q, w) > 0;
+      if (travels) continue;
+      const WindowInfo& wi = db.windows[static_cast<std::size_t>(w)];
       const DatabaseClip& clip = db.clips[static_cast<std::size_t>(wi.clip)];
       v[static_cast<std::size_t>(c)].push_back(step_speed([&](int t) -> const TrackerFrame& { return clip.frames[static_cast<std::size_t>(wi.first + t)]; },
                                                           wi.last - wi.first + 1, db.rate));
