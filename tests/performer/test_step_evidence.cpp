@@ -99,8 +99,8 @@ TEST_CASE("step evidence: Recogniser::push allocates nothing and the stillest mo
 // 2026-12-18 (#4): standing arm waves after 1.2 s -> legs idle 31.4 % by default, 84.1 % with
 // step_quantile 0.35 and clip floors; waves 86.7 -> 90.9 %, jogging 96.9 % both, walks 86.5 %
 // both, standing idle 85.3 -> 85.5 %. #5: walk_forward's and run_forward's floors from the
-// MIMICRY examples (performer_step_floors: run_forward's; walk_forward's examples travel and keep
-// the clip floor): legs idle 83.0 % (all 7 folds: docs/performer-space.md, 44.7 -> 87.3 %, target 90 %). The floors are under the measured figures; 0.35 was chosen on
+// MIMICRY examples (performer_step_floors, 0.8 x their median: run_forward's; walk_forward's examples
+// travel and keep the clip floor): legs idle 84.1 % (all 7 folds: docs/performer-space.md, 44.7 -> 91.0 %). The floors are under the measured figures; 0.35 was chosen on
 // this evaluation.
 TEST_CASE("Kinect: step evidence keeps the legs of standing wavers idle (two folds)", "[performer][data][step]") {
   PUPPETRY_REQUIRE_KINECT_AND_CMU();
@@ -117,8 +117,8 @@ TEST_CASE("Kinect: step evidence keeps the legs of standing wavers idle (two fol
   const auto& s = step.total;
   INFO("legs idle: default " << b.wave_legs_idle[F].share() << ", step evidence " << s.wave_legs_idle[F].share() << " of " << s.wave_legs_idle[F].n);
   REQUIRE(s.wave_legs_idle[F].n == 440);
-  CHECK(s.wave_legs_idle[F].share() >= 0.80);                              // measured 83.0 % (target 90 %: all 7 folds 87.3 %)
-  CHECK(s.wave_legs_idle[F].share() >= b.wave_legs_idle[F].share() + 0.45);  // measured +51.6 points
+  CHECK(s.wave_legs_idle[F].share() >= 0.80);                              // measured 84.1 % (target 90 %: all 7 folds 91.0 %)
+  CHECK(s.wave_legs_idle[F].share() >= b.wave_legs_idle[F].share() + 0.45);  // measured +52.7 points
   CHECK(s.wave_arm[F].share() >= b.wave_arm[F].share());                    // 86.7 -> 90.9 %
   CHECK(s.jog_run[F].share() >= b.jog_run[F].share() - 1e-9);               // 96.9 % both
   CHECK(s.walk_walk[F].share() >= b.walk_walk[F].share() - 1e-9);           // 86.5 % both

@@ -287,20 +287,21 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
 /// after train_recogniser): the motions with at least `min_windows` training windows from clips
 /// marked in `example_clip` (MIMICRY / teach / mimicry.jsonl takes: people mimicking the motion in
 /// front of a sensor, e.g. walking on the spot; not the simulated tracker copies of database
-/// clips) get their floor from those windows instead of the database clips': with s_c the median
-/// step speed of motion c's examples and r the stillest such motion (lowest median), the floor is
-/// the midpoint (s_r + s_c) / 2 — the legs step more like the motion than like standing, whatever
-/// the sensor's noise adds to both — and 0 for r and for every motion with s_c at most the 90th
-/// percentile of r's windows (its legs do not step: idle beside a jump). Clip-quantile floors
-/// (train_recogniser) stay for the motions without examples. Measured (docs/performer-space.md):
-/// the demo's on-the-spot walk (0.27 m/s) against walk_forward's 0.23 instead of 0.29 / 0.56 m/s.
-/// Example windows whose root travels are not samples (the runtime exempts them: a real walk
-/// toward the sensor, the UTKinect walks). Nothing when the model has no floors or no motion has
-/// examples. Returns the motions whose floor was set.
+/// clips) get their floor from those windows instead of the database clips': `ratio` x s_c, s_c
+/// the median step speed of motion c's examples (the legs step at least 80 % as fast as the
+/// performer's own examples of the motion typically do), and 0 for the stillest such motion and
+/// for every motion with s_c at most the 90th percentile of the stillest's windows (its legs do
+/// not step: idle beside a jump). Example windows whose root travels are not samples (the runtime
+/// exempts them: a real walk toward the sensor, the UTKinect walks). Clip-quantile floors
+/// (train_recogniser) stay for the motions without examples. Measured (docs/performer-space.md;
+/// ratio 0.8 chosen there, on the evaluations): the demo's on-the-spot walk (median 0.27 m/s)
+/// against walk_forward's 0.22 m/s instead of 0.29 / 0.56 m/s (shipped / CMU clips). Nothing
+/// when the model has no floors or no motion has examples. Returns the motions whose floor was set.
 template <class Features>
 int performer_step_floors(RecogniserModel& M, const MotionDatabase<Features>& db, const std::vector<std::uint8_t>& example_clip,
-                          int min_windows = 10) {
+                          double ratio = 0.8, int min_windows = 10) {
   if (M.step_floor.empty()) return 0;
+  if (!(ratio > 0 && ratio <= 1)) throw Error("performer_step_floors: ratio must be in (0, 1]");
   const int I = M.motion_count();
   std::vector<std::vector<double>> v(static_cast<std::size_t>(I));
   for (int c = 0; c < I; ++c) {
@@ -334,7 +335,7 @@ int performer_step_floors(RecogniserModel& M, const MotionDatabase<Features>& db
     if (v[static_cast<std::size_t>(c)].empty()) continue;
     // no floor for a motion whose legs step no more than the stillest's (idle beside a jump)
     const double m = med[static_cast<std::size_t>(c)];
-    M.step_floor[static_cast<std::size_t>(c)] = c == ref || m <= ref_hi ? 0.0 : 0.5 * (med[static_cast<std::size_t>(ref)] + m);
+    M.step_floor[static_cast<std::size_t>(c)] = c == ref || m <= ref_hi ? 0.0 : ratio * m;
     ++done;
   }
   return done;

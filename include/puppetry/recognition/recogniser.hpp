@@ -845,8 +845,9 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
     M.step_floor.assign(static_cast<std::size_t>(I), 0.0);
     int still = -1;
     double still_median = 0;
+    std::vector<std::vector<double>> speeds(static_cast<std::size_t>(I));
     for (int c = 0; c < I; ++c) {
-      std::vector<double> v;
+      std::vector<double>& v = speeds[static_cast<std::size_t>(c)];
       for (int i = M.class_begin[c]; i < M.class_end[c]; ++i) {
         const WindowInfo& wi = db.windows[static_cast<std::size_t>(M.db_window[i])];
         const DatabaseClip& clip = db.clips[static_cast<std::size_t>(wi.clip)];
@@ -859,6 +860,14 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
       if (still < 0 || med < still_median) { still = c; still_median = med; }
     }
     if (still >= 0) M.step_floor[static_cast<std::size_t>(still)] = 0.0;
+    // nor any motion whose legs step no more than the stillest's: its median at most the
+    // stillest's 90th percentile (idle beside a jump)
+    if (still >= 0) {
+      const double still_hi = detail::quantile(speeds[static_cast<std::size_t>(still)], 0.9);
+      for (int c = 0; c < I; ++c)
+        if (!speeds[static_cast<std::size_t>(c)].empty() && detail::quantile(speeds[static_cast<std::size_t>(c)], 0.5) <= still_hi)
+          M.step_floor[static_cast<std::size_t>(c)] = 0.0;
+    }
   }
   // the search features with each body part's dims contiguous (the hypothesis vote)
   M.zv_perm.resize(static_cast<std::size_t>(D));
