@@ -119,19 +119,21 @@ struct RecogniserConfig {
   /// arms, so a motion that hands an arm to the performer must be confirmed by the legs. Per
   /// motion, its floor is this quantile of step_speed() (how fast the knees and the feet move
   /// against each other) over its training windows; the stillest motion (the lowest median step
-  /// speed: idle) has none. The rule applies where the hypotheses are voted (the whole body is
-  /// not explained at a cost <= mc_skip_cost), the whole-body vote's explanation hands an arm to
-  /// the performer (or fails) and the window's root does not travel (HeadingFeatures' travel
-  /// block 0). There, a motion whose floor the window's step speed is under (a) is not accepted
-  /// as an explanation that hands an arm to the performer and (b) gets no vote from the other
-  /// hypotheses. A standing sway or a tracker's whole-body jitter moves both legs together and is
-  /// no step. Measured (docs/performer-space.md; 0.35 and the gate chosen on those evaluations):
-  /// Kinect LOSO with examples, standing waves -> legs idle 44.7 -> 91.6 %, waves 79.7 -> 81.3 %,
-  /// jogging, walks, standing unchanged; --tracker-space standing idle 88.5 -> 88.0 %. Not the
-  /// default: on the demo (puppetry-puppet --step-quantile) the performer walking on the spot
-  /// steps at ~0.27 m/s, under walk_forward's floor (0.29 / 0.56 m/s, shipped / CMU database), so
-  /// walking while waving an arm turns DM: that row 95.7 -> 9.5 % / 99.5 -> 0 %, agreement
-  /// 87.8 -> 75.4 % / 86.8 -> 74.3 % (every quantile 0.05-0.35 loses it on CMU).
+  /// speed) and every motion whose median is at most the stillest's 90th percentile (idle beside
+  /// a jump) have none. Motions with performer-space examples get their floor from those instead
+  /// (performer_step_floors(): 0.8 x their median, performer_examples.hpp). The rule applies where
+  /// the hypotheses are voted (the whole body is not explained at a cost <= mc_skip_cost), the
+  /// whole-body vote's explanation hands an arm to the performer (or fails) and the window's root
+  /// does not travel (HeadingFeatures' travel block 0). There, a motion whose floor the window's
+  /// step speed is under (a) is not accepted as an explanation that hands an arm to the performer
+  /// and (b) gets no vote from the other hypotheses; when the whole-body motion is so ruled out,
+  /// every motion a hypothesis proposes is explained and the cheapest kept. A standing sway or a
+  /// tracker's whole-body jitter moves both legs together and is no step. Measured
+  /// (docs/performer-space.md; 0.35, 0.8 and the gate chosen on those evaluations): Kinect LOSO
+  /// with examples, standing waves -> legs idle 44.7 -> 91.0 %, waves 79.7 -> 81.3 %, jogging,
+  /// walks, standing unchanged; demo agreement 87.8 -> 88.0 % / 86.8 -> 87.8 % (shipped / CMU
+  /// database). Not the default: the demo's walk-and-wave row 95.7 -> 93.3 % (shipped), its lag
+  /// 0.40 -> 0.43 s, --tracker-space standing idle 88.5 -> 88.0 %.
   double step_quantile = 0.0;
   /// HC thresholds set against spliced parts (issue 12, opt-in, off by default): per motion and
   /// part, the calibration windows (the `percentile` quantile's samples) are also scored with that
