@@ -1161,9 +1161,7 @@ class Recogniser {
             insert_nearest(t[q], slot_i_[static_cast<std::size_t>(live_slot[q])], k, f);
         hyp_motion_[static_cast<std::size_t>(h)] = f > 0 ? vote(f) : hyp_motion_[0];
       }
-      // the other motion proposed by the most hypotheses (ties: the first in the table); when the
-      // step evidence ruled the whole-body motion out, every motion a hypothesis proposes (the
-      // plurality among the rest is then no prior: the cheapest explanation decides)
+      // the other motion proposed by the most hypotheses (ties: the first in the table)
       int other = -1, other_votes = 0;
       for (int h = 1; h < H; ++h) {
         const int m = hyp_motion_[static_cast<std::size_t>(h)];
@@ -1172,31 +1170,38 @@ class Recogniser {
         for (int g = h; g < H; ++g) c += hyp_motion_[static_cast<std::size_t>(g)] == m;
         if (c > other_votes) { other = m; other_votes = c; }
       }
-      const auto try_other = [&](int m) {
-        double cost;
-        BodyPartMask parts;
-        if (m >= 0 && pool_n_[static_cast<std::size_t>(m)] > 0 && explain(m, 1, cost, parts) &&
-            (!hands_an_arm(parts) || steps_enough(m))) {
-          if (best >= 0 && !stepped_out) cost += M.config.switch_margin;  // the whole-body vote's motion is the prior
-          if (cost < best_cost) {
-            const int pc = M.pool_size();
-            best = m;
-            best_cost = cost;
-            best_parts = parts;
-            best_nearest = expl_i_[static_cast<std::size_t>(pc)];
-            best_d = expl_d_[static_cast<std::size_t>(pc)];
-            std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
-          }
+      double cost;
+      BodyPartMask parts;
+      if (other >= 0 && pool_n_[static_cast<std::size_t>(other)] > 0 && explain(other, 1, cost, parts) &&
+          (!hands_an_arm(parts) || steps_enough(other))) {
+        if (best >= 0) cost += M.config.switch_margin;  // the whole-body vote's motion is the prior
+        if (cost < best_cost) {
+          const int pc = M.pool_size();
+          best = other;
+          best_cost = cost;
+          best_parts = parts;
+          best_nearest = expl_i_[static_cast<std::size_t>(pc)];
+          best_d = expl_d_[static_cast<std::size_t>(pc)];
+          std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
         }
-      };
-      try_other(other);
-      if (stepped_out)
-        for (int h = 1; h < H; ++h) {
-          const int m = hyp_motion_[static_cast<std::size_t>(h)];
-          bool seen = m == other || m == hyp_motion_[0];
-          for (int g = 1; g < h && !seen; ++g) seen = hyp_motion_[static_cast<std::size_t>(g)] == m;
-          if (!seen) try_other(m);
-        }
+      }
+      // step evidence: the whole-body motion ruled out, every other motion a hypothesis proposes
+      // is explained too (no prior: the cheapest explanation decides)
+      for (int h = 1; stepped_out && h < H; ++h) {
+        const int m = hyp_motion_[static_cast<std::size_t>(h)];
+        bool seen = m == other || m == hyp_motion_[0];
+        for (int g = 1; g < h && !seen; ++g) seen = hyp_motion_[static_cast<std::size_t>(g)] == m;
+        if (seen || m < 0 || pool_n_[static_cast<std::size_t>(m)] <= 0 || !explain(m, 1, cost, parts) ||
+            (hands_an_arm(parts) && !steps_enough(m)) || !(cost < best_cost))
+          continue;
+        const int pc = M.pool_size();
+        best = m;
+        best_cost = cost;
+        best_parts = parts;
+        best_nearest = expl_i_[static_cast<std::size_t>(pc)];
+        best_d = expl_d_[static_cast<std::size_t>(pc)];
+        std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
+      }
     }
     if (best < 0) {
       out.mode = Mode::DM;
