@@ -15,6 +15,7 @@
 //   teach()                        the same for "a few seconds of one motion from any source"
 //   calibrate_performer_thresholds() per-part thresholds of a trained model recomputed from the
 //                                  tracker windows only (across subjects)
+//   performer_step_floors()        the step evidence's per-motion floors from the examples
 //   PartHysteresis                 ~0.5 s hysteresis per body part on the DM / HC decision
 #pragma once
 
@@ -277,6 +278,64 @@ int calibrate_performer_thresholds(RecogniserModel& M, const MotionDatabase<Feat
         M.threshold(c, p) = slack * detail::quantile(samples[static_cast<std::size_t>(p)], percentile);
         M.dm_threshold(c, p) = slack * detail::quantile(samples[static_cast<std::size_t>(p)], dm_percentile);
       }
+    ++done;
+  }
+  return done;
+}
+
+/// Step floors from performer-space examples (issue 12, RecogniserConfig::step_quantile; offline,
+/// after train_recogniser): the motions with at least `min_windows` training windows from clips
+/// marked in `example_clip` (MIMICRY / teach / mimicry.jsonl takes: people mimicking the motion in
+/// front of a sensor, e.g. walking on the spot; not the simulated tracker copies of database
+/// clips) get their floor from those windows instead of the database clips': `ratio` x s_c, s_c
+/// the median step speed of motion c's examples (the legs step at least 80 % as fast as the
+/// performer's own examples of the motion typically do), and 0 for the stillest such motion and
+/// for every motion with s_c at most the 90th percentile of the stillest's windows (its legs do
+/// not step: idle beside a jump). Example windows whose root travels are not samples (the runtime
+/// exempts them: a real walk toward the sensor, the UTKinect walks). Clip-quantile floors
+/// (train_recogniser) stay for the motions without examples. Measured (docs/performer-space.md;
+/// ratio 0.8 chosen there, on the evaluations): the demo's on-the-spot walk (median 0.27 m/s)
+/// against walk_forward's 0.22 m/s instead of 0.29 / 0.56 m/s (shipped / CMU clips). Nothing
+/// when the model has no floors or no motion has examples. Returns the motions whose floor was set.
+template <class Features>
+int performer_step_floors(RecogniserModel& M, const MotionDatabase<Features>& db, const std::vector<std::uint8_t>& example_clip,
+                          double ratio = 0.8, int min_windows = 10) {
+  if (M.step_floor.empty()) return 0;
+  if (!(ratio > 0 && ratio <= 1)) throw Error("performer_step_floors: ratio must be in (0, 1]");
+  const int I = M.motion_count();
+  std::vector<std::vector<double>> v(static_cast<std::size_t>(I));
+  for (int c = 0; c < I; ++c) {
+    for (int i = M.class_begin[static_cast<std::size_t>(c)]; i < M.class_end[static_cast<std::size_t>(c)]; ++i) {
+      const int k = M.clip[static_cast<std::size_t>(i)];
+      if (k < 0 || k >= static_cast<int>(example_clip.size()) || !example_clip[static_cast<std::size_t>(k)]) continue;
+      const int w = M.db_window[static_cast<std::size_t>(i)];
+      // a window whose root travels is exempt at runtime (Recogniser::steps_enough): not a sample
+      bool travels = false;
+      for (int q = 0; q < M.features.parts && w < db.raw.cols(); ++q) travels = travels || db.raw(M.features.dims() - 1 - q, w) > 0;
+      if (travels) continue;
+      const WindowInfo& wi = db.windows[static_cast<std::size_t>(w)];
+      const DatabaseClip& clip = db.clips[static_cast<std::size_t>(wi.clip)];
+      v[static_cast<std::size_t>(c)].push_back(step_speed([&](int t) -> const TrackerFrame& { return clip.frames[static_cast<std::size_t>(wi.first + t)]; },
+                                                          wi.last - wi.first + 1, db.rate));
+    }
+    if (static_cast<int>(v[static_cast<std::size_t>(c)].size()) < min_windows) v[static_cast<std::size_t>(c)].clear();
+  }
+  // the stillest motion with examples (lowest median): the legs of a performer not stepping
+  int ref = -1;
+  std::vector<double> med(static_cast<std::size_t>(I), 0.0);
+  for (int c = 0; c < I; ++c) {
+    if (v[static_cast<std::size_t>(c)].empty()) continue;
+    med[static_cast<std::size_t>(c)] = detail::quantile(v[static_cast<std::size_t>(c)], 0.5);
+    if (ref < 0 || med[static_cast<std::size_t>(c)] < med[static_cast<std::size_t>(ref)]) ref = c;
+  }
+  if (ref < 0) return 0;
+  const double ref_hi = detail::quantile(v[static_cast<std::size_t>(ref)], 0.9);
+  int done = 0;
+  for (int c = 0; c < I; ++c) {
+    if (v[static_cast<std::size_t>(c)].empty()) continue;
+    // no floor for a motion whose legs step no more than the stillest's (idle beside a jump)
+    const double m = med[static_cast<std::size_t>(c)];
+    M.step_floor[static_cast<std::size_t>(c)] = c == ref || m <= ref_hi ? 0.0 : ratio * m;
     ++done;
   }
   return done;

@@ -119,19 +119,21 @@ struct RecogniserConfig {
   /// arms, so a motion that hands an arm to the performer must be confirmed by the legs. Per
   /// motion, its floor is this quantile of step_speed() (how fast the knees and the feet move
   /// against each other) over its training windows; the stillest motion (the lowest median step
-  /// speed: idle) has none. The rule applies where the hypotheses are voted (the whole body is
-  /// not explained at a cost <= mc_skip_cost), the whole-body vote's explanation hands an arm to
-  /// the performer (or fails) and the window's root does not travel (HeadingFeatures' travel
-  /// block 0). There, a motion whose floor the window's step speed is under (a) is not accepted
-  /// as an explanation that hands an arm to the performer and (b) gets no vote from the other
-  /// hypotheses. A standing sway or a tracker's whole-body jitter moves both legs together and is
-  /// no step. Measured (docs/performer-space.md; 0.35 and the gate chosen on those evaluations):
-  /// Kinect LOSO with examples, standing waves -> legs idle 44.7 -> 91.6 %, waves 79.7 -> 81.3 %,
-  /// jogging, walks, standing unchanged; --tracker-space standing idle 88.5 -> 88.0 %. Not the
-  /// default: on the demo (puppetry-puppet --step-quantile) the performer walking on the spot
-  /// steps at ~0.27 m/s, under walk_forward's floor (0.29 / 0.56 m/s, shipped / CMU database), so
-  /// walking while waving an arm turns DM: that row 95.7 -> 9.5 % / 99.5 -> 0 %, agreement
-  /// 87.8 -> 75.4 % / 86.8 -> 74.3 % (every quantile 0.05-0.35 loses it on CMU).
+  /// speed) and every motion whose median is at most the stillest's 90th percentile (idle beside
+  /// a jump) have none. Motions with performer-space examples get their floor from those instead
+  /// (performer_step_floors(): 0.8 x their median, performer_examples.hpp). The rule applies where
+  /// the hypotheses are voted (the whole body is not explained at a cost <= mc_skip_cost), the
+  /// whole-body vote's explanation hands an arm to the performer (or fails) and the window's root
+  /// does not travel (HeadingFeatures' travel block 0). There, a motion whose floor the window's
+  /// step speed is under (a) is not accepted as an explanation that hands an arm to the performer
+  /// and (b) gets no vote from the other hypotheses; when the whole-body motion is so ruled out,
+  /// every motion a hypothesis proposes is explained and the cheapest kept. A standing sway or a
+  /// tracker's whole-body jitter moves both legs together and is no step. Measured
+  /// (docs/performer-space.md; 0.35, 0.8 and the gate chosen on those evaluations): Kinect LOSO
+  /// with examples, standing waves -> legs idle 44.7 -> 91.0 %, waves 79.7 -> 81.3 %, jogging,
+  /// walks, standing unchanged; demo agreement 87.8 -> 88.0 % / 86.8 -> 87.8 % (shipped / CMU
+  /// database). Not the default: the demo's walk-and-wave row 95.7 -> 93.3 % (shipped), its lag
+  /// 0.40 -> 0.43 s, --tracker-space standing idle 88.5 -> 88.0 %.
   double step_quantile = 0.0;
   /// HC thresholds set against spliced parts (issue 12, opt-in, off by default): per motion and
   /// part, the calibration windows (the `percentile` quantile's samples) are also scored with that
@@ -872,8 +874,9 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
     M.step_floor.assign(static_cast<std::size_t>(I), 0.0);
     int still = -1;
     double still_median = 0;
+    std::vector<std::vector<double>> speeds(static_cast<std::size_t>(I));
     for (int c = 0; c < I; ++c) {
-      std::vector<double> v;
+      std::vector<double>& v = speeds[static_cast<std::size_t>(c)];
       for (int i = M.class_begin[c]; i < M.class_end[c]; ++i) {
         const WindowInfo& wi = db.windows[static_cast<std::size_t>(M.db_window[i])];
         const DatabaseClip& clip = db.clips[static_cast<std::size_t>(wi.clip)];
@@ -886,6 +889,14 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
       if (still < 0 || med < still_median) { still = c; still_median = med; }
     }
     if (still >= 0) M.step_floor[static_cast<std::size_t>(still)] = 0.0;
+    // nor any motion whose legs step no more than the stillest's: its median at most the
+    // stillest's 90th percentile (idle beside a jump)
+    if (still >= 0) {
+      const double still_hi = detail::quantile(speeds[static_cast<std::size_t>(still)], 0.9);
+      for (int c = 0; c < I; ++c)
+        if (!speeds[static_cast<std::size_t>(c)].empty() && detail::quantile(speeds[static_cast<std::size_t>(c)], 0.5) <= still_hi)
+          M.step_floor[static_cast<std::size_t>(c)] = 0.0;
+    }
   }
   // the search features with each body part's dims contiguous (the hypothesis vote)
   M.zv_perm.resize(static_cast<std::size_t>(D));
@@ -1076,7 +1087,9 @@ class Recogniser {
     // step evidence (step_quantile): where the whole body is not explained that well and the
     // explanation hands an arm to the performer, the legs must step as the motion's windows do
     step_gate_ = best < 0 || hands_an_arm(best_parts);
+    bool stepped_out = false;  // the whole-body vote's motion ruled out by the step evidence
     if (!skip && best >= 0 && hands_an_arm(best_parts) && !steps_enough(best)) {
+      stepped_out = true;
       best = -1;
       best_cost = std::numeric_limits<double>::infinity();
     }
@@ -1198,6 +1211,23 @@ class Recogniser {
           best_d = expl_d_[static_cast<std::size_t>(pc)];
           std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
         }
+      }
+      // step evidence: the whole-body motion ruled out, every other motion a hypothesis proposes
+      // is explained too (no prior: the cheapest explanation decides)
+      for (int h = 1; stepped_out && h < H; ++h) {
+        const int m = hyp_motion_[static_cast<std::size_t>(h)];
+        bool seen = m == other || m == hyp_motion_[0];
+        for (int g = 1; g < h && !seen; ++g) seen = hyp_motion_[static_cast<std::size_t>(g)] == m;
+        if (seen || m < 0 || pool_n_[static_cast<std::size_t>(m)] <= 0 || !explain(m, 1, cost, parts) ||
+            (hands_an_arm(parts) && !steps_enough(m)) || !(cost < best_cost))
+          continue;
+        const int pc = M.pool_size();
+        best = m;
+        best_cost = cost;
+        best_parts = parts;
+        best_nearest = expl_i_[static_cast<std::size_t>(pc)];
+        best_d = expl_d_[static_cast<std::size_t>(pc)];
+        std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
       }
     }
     if (best < 0) {
