@@ -46,6 +46,7 @@ const char* kUsage =
     "    vote: --hypotheses default|none [default: the part-hypothesis table] --vote-pool N [16] --part-penalty B [1] --switch-margin X [0.5] --mc-skip-cost X [1]\n"
     "          --limb-cost (explanation cost over the limbs in a unit shared by the motions: RecogniserConfig::limb_cost)\n"
     "          --step-quantile Q (step evidence: a motion cannot explain legs that step less than its windows' Q quantile; 0 = off)\n"
+    "          --swing-fraction F [--swing-min-median M --swing-gate G] (arm swing: an arm swinging with the legs less than F x the motion's median is the performer's; 0 = off; RecogniserConfig::swing_fraction)\n"
     "          --contrast-thresholds [--contrast-miss S --contrast-low Q --contrast-high Q] (HC thresholds against spliced parts: RecogniserConfig::contrast_thresholds)\n"
     "      --hypothesis-table M,M,... (part masks, bit 0 head .. 5 right leg; first 0)\n"
     "    --whole-window-parts: the first release's rule (1, 0, 0.90), as on the performer path\n"
@@ -241,6 +242,9 @@ int main(int argc, char** argv) {
       else if (o == "--mc-skip-cost") opt.config.mc_skip_cost = parse_double(o, val());
       else if (o == "--limb-cost") opt.config.limb_cost = true;
       else if (o == "--step-quantile") opt.config.step_quantile = parse_double(o, val());
+      else if (o == "--swing-fraction") opt.config.swing_fraction = parse_double(o, val());
+      else if (o == "--swing-min-median") opt.config.swing_min_median = parse_double(o, val());
+      else if (o == "--swing-gate") opt.config.swing_gate = parse_double(o, val());
       else if (o == "--contrast-thresholds") opt.config.contrast_thresholds = true;
       else if (o == "--contrast-miss") { opt.config.contrast_miss = parse_double(o, val()); opt.config.contrast_thresholds = true; }
       else if (o == "--contrast-low") { opt.config.contrast_low = parse_double(o, val()); opt.config.contrast_thresholds = true; }

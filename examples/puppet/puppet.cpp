@@ -60,6 +60,7 @@ const char* kUsage =
     "  --teach CLASS  record a teach take instead of playing: --teach-seconds S (default 4) of the source from\n"
     "              --teach-from T seconds (default 0) written as a recording to --out FILE\n"
     "  --step-quantile Q  default mode: RecogniserConfig::step_quantile (step evidence, docs/performer-space.md) [0]\n"
+    "  --swing-fraction F  default mode: RecogniserConfig::swing_fraction (arm swing, docs/recognition.md)\n"
     "  --out       output folder (default: build/puppet): timeline.json, character.bvh (.glb, .vrma), index.html, summary.json\n";
 
 struct Args {
@@ -77,6 +78,7 @@ struct Args {
   unsigned long long seed = 1;
   bool quiet = false;
   double step_quantile = -1.0;  // < 0: the default recogniser's
+  double swing_fraction = -1.0;  // < 0: the default recogniser's
 };
 
 /// character.glb and character.vrma beside character.bvh (docs/gltf.md), when built with TinyGLTF.
@@ -141,6 +143,10 @@ Args parse(int argc, char** argv) {
     else if (f == "--mode") a.mode = value(i);
     else if (f == "--out") { a.out = value(i); a.out_given = true; }
     else if (f == "--quiet") a.quiet = true;
+    else if (f == "--swing-fraction") {
+      a.swing_fraction = number(f, value(i));
+      if (!(a.swing_fraction >= 0.0 && a.swing_fraction <= 1.0)) throw Error("--swing-fraction must be in [0, 1]");
+    }
     else if (f == "--step-quantile") {
       a.step_quantile = number(f, value(i));
       if (!(a.step_quantile >= 0.0 && a.step_quantile <= 0.5)) throw Error("--step-quantile must be in [0, 0.5]");
@@ -358,6 +364,7 @@ int main(int argc, char** argv) {
     puppet::ModelFiles files{a.database, mimicry, a.examples, a.mode == "paper" ? PuppetMethod::Paper : PuppetMethod::Default, a.labels};
     files.tracker_input = a.source != "performer";  // --performer-asf: mocap, no tracker-space training
     files.step_quantile = a.step_quantile;
+    files.swing_fraction = a.swing_fraction;
     const puppet::Database built = puppet::load_model(files, a.quiet);
     const puppet::Database* db = &built;
     if (!a.quiet)
@@ -367,6 +374,12 @@ int main(int argc, char** argv) {
       std::printf("puppetry-puppet: step evidence (step_quantile %g), floors (m/s):", db->model->recogniser_model->config.step_quantile);
       for (std::size_t m = 0; m < db->model->motions.size(); ++m)
         std::printf(" %s %.3f", db->model->motions[m].c_str(), db->model->recogniser_model->step_floor[m]);
+      std::printf("\n");
+    }
+    if (!a.quiet && db->model->recogniser_model && !db->model->recogniser_model->swing_floor.empty()) {
+      std::printf("puppetry-puppet: arm swing (swing_fraction %g), floors left/right (m/s):", db->model->recogniser_model->config.swing_fraction);
+      for (std::size_t m = 0; m < db->model->motions.size(); ++m)
+        std::printf(" %s %.3f/%.3f", db->model->motions[m].c_str(), db->model->recogniser_model->swing_floor[2 * m], db->model->recogniser_model->swing_floor[2 * m + 1]);
       std::printf("\n");
     }
     auto run = [&](auto recogniser) {

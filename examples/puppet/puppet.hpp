@@ -82,6 +82,7 @@ struct ModelFiles {
   std::string labels;                  ///< paper labels JSON ("" = MotionLabels::paper())
   bool tracker_input = true;           ///< a tracker drives the character (false: a mocap performer): PuppetConfig::tracker_space
   double step_quantile = -1.0;         ///< >= 0: RecogniserConfig::step_quantile of the default recogniser (< 0: its default)
+  double swing_fraction = -1.0;        ///< >= 0: RecogniserConfig::swing_fraction of the default recogniser (< 0: its default)
 };
 
 /// A built model and where it came from.
@@ -151,11 +152,12 @@ inline Database load_model(const ModelFiles& files, bool quiet) {
   Database d;
   d.index_path = files.index_path;
   d.clips = src.clips.size();
-  if (files.step_quantile >= 0 && config.method == PuppetMethod::Default) {  // the recogniser build_puppet would pick, changed
+  if ((files.step_quantile >= 0 || files.swing_fraction >= 0) && config.method == PuppetMethod::Default) {  // the recogniser build_puppet would pick, changed
     const bool with_takes = !src.takes.empty();
     RecogniserConfig c = config.tracker_space.enabled(with_takes) && !with_takes ? performer_recogniser_config()
                                                                                 : config.recogniser_for(with_takes);
-    c.step_quantile = files.step_quantile;
+    if (files.step_quantile >= 0) c.step_quantile = files.step_quantile;
+    if (files.swing_fraction >= 0) c.swing_fraction = files.swing_fraction;
     config.recogniser = c;
   }
   d.model = build_puppet(src, config);

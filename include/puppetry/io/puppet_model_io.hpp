@@ -26,7 +26,7 @@
 
 namespace puppetry {
 
-inline constexpr std::uint32_t kPuppetModelVersion = 5;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost; 4: limb_cost; 5: step_quantile, step_floor, contrast_thresholds
+inline constexpr std::uint32_t kPuppetModelVersion = 6;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost; 4: limb_cost; 5: step_quantile, step_floor, contrast_thresholds; 6: swing_fraction, swing_min_median, swing_gate, swing_floor
 
 namespace model_io {
 
@@ -152,6 +152,7 @@ void describe(A& a, RecogniserConfig& c) {
   describe(a, c.switch_margin);
   describe(a, c.mc_skip_cost), describe(a, c.limb_cost), describe(a, c.step_quantile);
   describe(a, c.contrast_thresholds), describe(a, c.contrast_miss), describe(a, c.contrast_low), describe(a, c.contrast_high);
+  describe(a, c.swing_fraction), describe(a, c.swing_min_median), describe(a, c.swing_gate);
 }
 template <class A>
 void describe(A& a, RecogniserModel& m) {
@@ -164,6 +165,7 @@ void describe(A& a, RecogniserModel& m) {
   describe(a, m.part_features), describe(a, m.part_space), describe(a, m.Zp);
   describe(a, m.part_perm), describe(a, m.part_begin);
   describe(a, m.step_floor);
+  describe(a, m.swing_floor);
 }
 template <class A>
 void describe(A& a, PuppetModel& m) {

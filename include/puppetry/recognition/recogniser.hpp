@@ -12,6 +12,7 @@
 #include <puppetry/recognition/feature_window.hpp>
 #include <puppetry/recognition/heading_features.hpp>
 #include <puppetry/recognition/step_evidence.hpp>
+#include <puppetry/recognition/arm_swing.hpp>
 #include <puppetry/recognition/motion_database.hpp>
 
 #include <Eigen/Core>
@@ -146,6 +147,25 @@ struct RecogniserConfig {
   double contrast_miss = 0.02; ///< share of spliced parts the threshold may leave inside
   double contrast_low = 0.3;   ///< lowest quantile of the genuine distances the threshold may take
   double contrast_high = 0.75; ///< highest (the default `percentile`: never looser than it)
+  /// Arm swing in step with the legs (issue 12, opt-in, 0 = off; arm_swing.hpp): a walking or
+  /// running arm swings forward with the other side's foot; an arm the performer holds still or
+  /// waves does not, yet its distance to the motion's windows can stay inside the arm's HC
+  /// threshold (a hanging arm is near CMU walks with little arm swing). Calibrated in
+  /// train_recogniser: per motion and arm, the median of arm_swing() over its training windows
+  /// (from the part features: part_subwindows >= 2, else no floors); a motion whose arms both
+  /// swing in step (both medians >= `swing_min_median`: walks, runs; not idle, jumps) gets the
+  /// floor swing_fraction x that median per arm (RecogniserModel::swing_floor). An explanation of
+  /// a window by such a motion hands to the performer every arm whose swing is under the floor and
+  /// whose part distance is at least `swing_gate` x its HC threshold (as if beyond that threshold;
+  /// it does not count towards DM). Measured (docs/recognition.md "Arm swing"; 0.1 and the gate
+  /// 0.35 chosen on these evaluations): the spliced hanging arm (tests/puppet, both donors) HC
+  /// 1.53 / 1.20 -> 0.40 / 0.40 s after the walk is recognised; CMU --hybrid 60 82.3 -> 86.1 % HC
+  /// with the part (base right 92.4 -> 92.3 %); but HC on genuine subject-LOO windows 21.5 ->
+  /// 23.2 % and subject-LOO 91.7 -> 91.4 %, hence not the default. Performer configurations
+  /// (performer_recogniser_config: part_subwindows 1) get no floors.
+  double swing_fraction = 0.0;
+  double swing_min_median = 0.1;  ///< m/s: a motion with an arm whose median swing is under this has no floors
+  double swing_gate = 0.35;       ///< share of the arm's HC threshold its distance must reach for the swing test to apply
 
   /// The stored hypothesis table: none; each arm; each leg; both arms; each arm with the head;
   /// both arms with the head.
@@ -186,6 +206,9 @@ struct RecogniserConfig {
     if (!(root_weight >= 0) || !std::isfinite(root_weight)) throw Error("RecogniserConfig: root_weight must be >= 0");
     if (!(travel_weight >= 0) || !std::isfinite(travel_weight)) throw Error("RecogniserConfig: travel_weight must be >= 0");
     if (!(step_quantile >= 0 && step_quantile <= 0.5)) throw Error("RecogniserConfig: step_quantile must be in [0, 0.5]");
+    if (!(swing_fraction >= 0 && swing_fraction <= 1)) throw Error("RecogniserConfig: swing_fraction must be in [0, 1]");
+    if (!(swing_min_median >= 0) || !std::isfinite(swing_min_median)) throw Error("RecogniserConfig: swing_min_median must be >= 0");
+    if (!(swing_gate >= 0) || !std::isfinite(swing_gate)) throw Error("RecogniserConfig: swing_gate must be >= 0");
     if (part_pool < 0 || part_pool > 256) throw Error("RecogniserConfig: part_pool must be in 0..256");
     if (part_subwindows < 1 || part_subwindows > 8) throw Error("RecogniserConfig: part_subwindows must be in 1..8");
     if (hypotheses.empty() || hypotheses.front() != 0u) throw Error("RecogniserConfig: hypotheses must start with the empty set (the whole-body vote)");
@@ -221,6 +244,10 @@ struct RecogniserModel {
   /// Per motion, the step speed (m/s) below which it cannot explain a window (config.step_quantile;
   /// empty when that is 0).
   std::vector<double> step_floor;
+  /// Per motion, the arm swing (arm_swing(), m/s) below which its explanation hands the arm to the
+  /// performer: [2 * motion + 0] left arm, [+ 1] right arm; -inf = none (config.swing_fraction;
+  /// empty when that is 0 or the parts have no sub-windows).
+  std::vector<double> swing_floor;
   Eigen::MatrixXd threshold;                ///< motions x kBodyPartCount (squared distance, or ratio with local_scale): HC
   Eigen::MatrixXd dm_threshold;             ///< the same at dm_percentile: parts beyond it count towards DM
   Eigen::MatrixXd local;                    ///< kBodyPartCount x n: each window's local part scale (local_scale)
@@ -742,6 +769,25 @@ PUPPETRY_FUNC RecogniserModel train_recogniser(const MotionDatabase<HeadingFeatu
     M.Zp.resize(Dp, n);
     std::vector<float> tmp(static_cast<std::size_t>(Dp));
     for (int i = 0; i < n; ++i) M.standardise_parts(rawp.col(i).data(), tmp.data(), M.Zp.col(i).data());
+    // arm swing (swing_fraction): per motion, the fraction of its training windows' median swing
+    // per arm, where both arms' medians reach swing_min_median
+    if (cfg.swing_fraction > 0) {
+      M.swing_floor.assign(static_cast<std::size_t>(2 * I), -std::numeric_limits<double>::infinity());
+      std::vector<double> v[2];
+      for (int c = 0; c < I; ++c) {
+        v[0].clear(), v[1].clear();
+        for (int i = M.class_begin[c]; i < M.class_end[c]; ++i) {
+          double sw[2];
+          arm_swing(rawp.col(i).data(), cfg.part_subwindows, sw);
+          for (int arm = 0; arm < 2; ++arm)
+            if (std::isfinite(sw[arm])) v[arm].push_back(sw[arm]);
+        }
+        if (v[0].empty() || v[1].empty()) continue;
+        const double median[2] = {detail::quantile(v[0], 0.5), detail::quantile(v[1], 0.5)};
+        if (!(std::min(median[0], median[1]) >= cfg.swing_min_median)) continue;
+        for (int arm = 0; arm < 2; ++arm) M.swing_floor[static_cast<std::size_t>(2 * c + arm)] = cfg.swing_fraction * median[arm];
+      }
+    }
   } else {
     for (int d = 0; d < D; ++d) M.part_dims[static_cast<std::size_t>(db.features.part_of(d))].push_back(d);
   }
@@ -1010,6 +1056,7 @@ class Recogniser {
       for (int d = 0; d < M.part_space.in_dims; ++d)
         if (!std::isfinite(part_raw[d])) return;
       M.standardise_parts(part_raw, zp_tmp_.data(), zp_.data());
+      if (!M.swing_floor.empty()) arm_swing(part_raw, M.part_features.parts, swing_);
     }
     M.space.standardise(raw, z_.data());
     M.space.project(z_.data(), y_.data());
@@ -1205,6 +1252,10 @@ class Recogniser {
   /// Step speed of the window push() recognised last (NaN unless the model has step floors).
   double step_speed_of_window() const { return window_step_; }
 
+  /// Arm swing of the last recognised window (arm_swing(): [0] left, [1] right; 0 unless the
+  /// model has swing floors).
+  const double* arm_swing_of_window() const { return swing_; }
+
   /// Per-part squared distances of the last recognised window (diagnostics).
   const double* part_distances() const { return part_distance_; }
 
@@ -1359,6 +1410,13 @@ class Recogniser {
       if (part_distance_[p] > M.threshold(motion, p)) out_parts |= BodyPartMask(1u << p);
       if (part_distance_[p] > M.dm_threshold(motion, p)) ++out_count;
     }
+    // arm swing (swing_fraction): an arm not swinging in step with the legs as the motion's do
+    if (!M.swing_floor.empty()) {
+      const double* f = M.swing_floor.data() + 2 * static_cast<std::size_t>(motion);
+      const double g = M.config.swing_gate;
+      if (swing_[0] < f[0] && part_distance_[kBodyLeftArm] >= g * M.threshold(motion, kBodyLeftArm)) out_parts |= BodyPartMask(1u << kBodyLeftArm);
+      if (swing_[1] < f[1] && part_distance_[kBodyRightArm] >= g * M.threshold(motion, kBodyRightArm)) out_parts |= BodyPartMask(1u << kBodyRightArm);
+    }
   }
   int first_of(int c, int found) const {
     for (int a = 0; a < found; ++a)
@@ -1394,6 +1452,7 @@ class Recogniser {
   bool window_travels_ = false;  // the window's root travels (HeadingFeatures' travel block > 0)
   bool step_gate_ = true;  // the whole-body vote's explanation hands an arm to the performer (or fails)
   double part_distance_[kBodyPartCount] = {};
+  double swing_[2] = {0.0, 0.0};  // the window's arm swing (left, right; swing_fraction)
   double best_distance_[kBodyPartCount] = {};
   Intention intention_;
   long frame_counter_ = 0;
