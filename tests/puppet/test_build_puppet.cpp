@@ -18,6 +18,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -222,6 +223,10 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
       rm->config.contrast_thresholds = !rm->config.contrast_thresholds;
       rm->config.contrast_miss = 0.03;
       rm->config.contrast_low = 0.25;
+      rm->config.swing_fraction = 0.1;  // version 6: arm swing
+      rm->config.swing_gate = 0.3;
+      rm->swing_floor = std::vector<double>(2 * rm->motions.size(), -std::numeric_limits<double>::infinity());
+      rm->swing_floor[3] = 0.045;
       edited.recogniser_model = rm;
       const std::string edited_file = (dir / "edited.puppet").string();
       save_puppet_model(edited, edited_file);
@@ -231,6 +236,9 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
       CHECK(back->recogniser_model->config.contrast_thresholds == rm->config.contrast_thresholds);  // version 5
       CHECK(back->recogniser_model->config.contrast_miss == rm->config.contrast_miss);
       CHECK(back->recogniser_model->config.contrast_low == rm->config.contrast_low);
+      CHECK(back->recogniser_model->config.swing_fraction == rm->config.swing_fraction);  // version 6
+      CHECK(back->recogniser_model->config.swing_gate == rm->config.swing_gate);
+      CHECK(back->recogniser_model->swing_floor == rm->swing_floor);
     }
     const Performer perf = demo_performer();
     auto run = [&](const PuppetModel& m) {

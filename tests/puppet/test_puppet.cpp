@@ -191,7 +191,10 @@ TEST_CASE("real CMU clips: a walk is MC walk, a spliced arm is HC with that arm,
 // `scripts/lag-report.py --first-recognised HC --motion walk_forward --want-parts right_arm`).
 // Two donors: 16_06 (idle to 1.9 s, its elbow bends from ~1.25 s to prepare a jump) and 10_01 (stands
 // still for 3.5 s). Measured (2026-12-18 #4, defaults): 1.20 s and 1.53 s; issue 12 asks <= 0.7 s
-// (not reached: while the donor arm hangs, it is inside walk_forward's right-arm threshold).
+// (not reached by default: while the donor arm hangs, it is inside walk_forward's right-arm
+// threshold). With the opt-in arm swing test (`--swing-fraction 0.1`, RecogniserConfig::
+// swing_fraction: the hanging arm does not swing with the stride; session 2026-12-18 #5):
+// 0.40 s with both donors, under the issue's 0.7 s.
 // The floors are over the measured figures with a frame or two of margin.
 TEST_CASE("real CMU clips: lag of the spliced arm's HC, subject left out, two standing donors", "[puppet][cmu][latency]") {
   const fs::path cmu = puppetry_test::cmu_dir();
@@ -213,11 +216,13 @@ TEST_CASE("real CMU clips: lag of the spliced arm's HC, subject left out, two st
   struct Donor {
     std::string clip;
     double measured, floor;
+    std::string extra;  // puppetry-puppet options (the opt-in arm swing test)
   };
-  for (const Donor& d : {Donor{"16/16_06.amc", 1.20, 1.35}, Donor{"10/10_01.amc", 1.53, 1.70}}) {
-    const fs::path out = dir / fs::path(d.clip).stem();
+  for (const Donor& d : {Donor{"16/16_06.amc", 1.20, 1.35, ""}, Donor{"10/10_01.amc", 1.53, 1.70, ""},
+                        Donor{"16/16_06.amc", 0.40, 0.50, " --swing-fraction 0.1"}, Donor{"10/10_01.amc", 0.40, 0.50, " --swing-fraction 0.1"}}) {
+    const fs::path out = dir / (fs::path(d.clip).stem().string() + (d.extra.empty() ? "" : "_swing"));
     REQUIRE(puppet("--performer-asf " + q(cmu / "02" / "02.asf") + " --performer-amc " + q(cmu / "02" / "02_01.amc") +
-                       " --splice right_arm=" + q(cmu / d.clip) + " --database " + q(dir / "INDEX_no02.tsv") + " --quiet --out " + q(out),
+                       " --splice right_arm=" + q(cmu / d.clip) + " --database " + q(dir / "INDEX_no02.tsv") + d.extra + " --quiet --out " + q(out),
                    out.string() + ".log") == 0);
     const auto t = read_json(out / "timeline.json");
     double t_rec = -1, t_hc = -1;
@@ -228,7 +233,7 @@ TEST_CASE("real CMU clips: lag of the spliced arm's HC, subject left out, two st
     }
     REQUIRE(t_rec >= 0);
     REQUIRE(t_hc >= 0);  // the spliced arm is handed to the performer within the take
-    WARN("donor " << d.clip << ": first recognised " << t_rec << " s, HC walk_forward [right_arm] after " << t_hc - t_rec << " s (measured "
+    WARN("donor " << d.clip << d.extra << ": first recognised " << t_rec << " s, HC walk_forward [right_arm] after " << t_hc - t_rec << " s (measured "
                   << d.measured << " s; issue 12: <= 0.7 s)");
     CHECK(t_hc - t_rec <= d.floor);
   }

@@ -1,4 +1,4 @@
-set(_rec_sources alloc_hook.cpp test_feature_window.cpp test_heading_dir.cpp test_brute_force_search.cpp test_exact_kernels.cpp test_intention_latency.cpp test_search_property.cpp test_labels_table.cpp test_paper_recogniser.cpp)
+set(_rec_sources alloc_hook.cpp test_feature_window.cpp test_heading_dir.cpp test_brute_force_search.cpp test_exact_kernels.cpp test_intention_latency.cpp test_search_property.cpp test_labels_table.cpp test_paper_recogniser.cpp test_arm_swing.cpp)
 set(_rec_libs puppetry::json)
 if(TARGET puppetry::flann)
   list(APPEND _rec_sources test_flann.cpp)
