@@ -154,14 +154,14 @@ struct RecogniserConfig {
   /// train_recogniser: per motion and arm, the median of arm_swing() over its training windows
   /// (from the part features: part_subwindows >= 2, else no floors); a motion whose arms both
   /// swing in step (both medians >= `swing_min_median`: walks, runs; not idle, jumps) gets the
-  /// floor swing_fraction x that median per arm (RecogniserModel::swing_floor). An explanation of
-  /// a window by such a motion hands to the performer every arm whose swing is under the floor and
-  /// whose part distance is at least `swing_gate` x its HC threshold (as if beyond that threshold;
-  /// it does not count towards DM). Measured (docs/recognition.md "Arm swing"; 0.1 and the gate
+  /// floor swing_fraction x that median per arm (RecogniserModel::swing_floor). When the window is
+  /// decided (motion and explanation as without this test), every arm whose swing is under the
+  /// decided motion's floor and whose part distance is at least `swing_gate` x its HC threshold is
+  /// handed to the performer too. Measured (docs/recognition.md "Arm swing"; 0.1 and the gate
   /// 0.35 chosen on these evaluations): the spliced hanging arm (tests/puppet, both donors) HC
-  /// 1.53 / 1.20 -> 0.40 / 0.40 s after the walk is recognised; CMU --hybrid 60 82.3 -> 86.1 % HC
-  /// with the part (base right 92.4 -> 92.3 %); but HC on genuine subject-LOO windows 21.5 ->
-  /// 23.2 % and subject-LOO 91.7 -> 91.4 %, hence not the default. Performer configurations
+  /// 1.53 / 1.20 -> 0.40 / 0.40 s after the walk is recognised; CMU --hybrid 60 82.3 -> 85.8 % HC
+  /// with the part (base right 92.4 -> 92.3 %), segment-LOO / subject-LOO unchanged; but HC on
+  /// genuine subject-LOO windows 21.5 -> 23.2 %, hence not the default. Performer configurations
   /// (performer_recogniser_config: part_subwindows 1) get no floors.
   double swing_fraction = 0.0;
   double swing_min_median = 0.1;  ///< m/s: a motion with an arm whose median swing is under this has no floors
@@ -1238,7 +1238,8 @@ class Recogniser {
     out.clip = -1;
     out.clip_time = 0.0;
     out.distance = std::sqrt(static_cast<double>(best_d));
-    BodyPartMask out_parts = best_parts & M.config.hc_parts;
+    // arm swing (swing_fraction): after the vote, so the motion is the one decided without it
+    BodyPartMask out_parts = (best_parts | unswung_arms(motion, part_distance_)) & M.config.hc_parts;
     JointMask gu = 0;
     for (int p = 0; p < kBodyPartCount; ++p)
       if (out_parts & (1u << p)) gu |= body_part_joints(p);
@@ -1410,13 +1411,19 @@ class Recogniser {
       if (part_distance_[p] > M.threshold(motion, p)) out_parts |= BodyPartMask(1u << p);
       if (part_distance_[p] > M.dm_threshold(motion, p)) ++out_count;
     }
-    // arm swing (swing_fraction): an arm not swinging in step with the legs as the motion's do
-    if (!M.swing_floor.empty()) {
-      const double* f = M.swing_floor.data() + 2 * static_cast<std::size_t>(motion);
-      const double g = M.config.swing_gate;
-      if (swing_[0] < f[0] && part_distance_[kBodyLeftArm] >= g * M.threshold(motion, kBodyLeftArm)) out_parts |= BodyPartMask(1u << kBodyLeftArm);
-      if (swing_[1] < f[1] && part_distance_[kBodyRightArm] >= g * M.threshold(motion, kBodyRightArm)) out_parts |= BodyPartMask(1u << kBodyRightArm);
-    }
+  }
+  /// Arm swing (RecogniserConfig::swing_fraction): the arms of the decided explanation by
+  /// `motion` (part distances d) that do not swing in step with the legs as the motion's windows
+  /// do: swing under the motion's floor, distance at least swing_gate x the HC threshold.
+  BodyPartMask unswung_arms(int motion, const double* d) const {
+    const RecogniserModel& M = *model_;
+    if (M.swing_floor.empty()) return 0;
+    const double* f = M.swing_floor.data() + 2 * static_cast<std::size_t>(motion);
+    const double g = M.config.swing_gate;
+    BodyPartMask out = 0;
+    if (swing_[0] < f[0] && d[kBodyLeftArm] >= g * M.threshold(motion, kBodyLeftArm)) out |= BodyPartMask(1u << kBodyLeftArm);
+    if (swing_[1] < f[1] && d[kBodyRightArm] >= g * M.threshold(motion, kBodyRightArm)) out |= BodyPartMask(1u << kBodyRightArm);
+    return out;
   }
   int first_of(int c, int found) const {
     for (int a = 0; a < found; ++a)
