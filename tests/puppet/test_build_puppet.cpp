@@ -18,6 +18,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -223,6 +224,10 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
       rm->config.contrast_miss = 0.03;
       rm->config.contrast_low = 0.25;
       rm->config.travel_sd_floor += 0.05;
+      rm->config.swing_fraction = 0.1;  // version 7: arm swing
+      rm->config.swing_gate = 0.3;
+      rm->swing_floor = std::vector<double>(2 * rm->motions.size(), -std::numeric_limits<double>::infinity());
+      rm->swing_floor[3] = 0.045;
       edited.recogniser_model = rm;
       const std::string edited_file = (dir / "edited.puppet").string();
       save_puppet_model(edited, edited_file);
@@ -233,6 +238,9 @@ TEST_CASE("save / load of a built model: the loaded model decides every demo fra
       CHECK(back->recogniser_model->config.contrast_miss == rm->config.contrast_miss);
       CHECK(back->recogniser_model->config.contrast_low == rm->config.contrast_low);
       CHECK(back->recogniser_model->config.travel_sd_floor == rm->config.travel_sd_floor);  // version 6
+      CHECK(back->recogniser_model->config.swing_fraction == rm->config.swing_fraction);  // version 7
+      CHECK(back->recogniser_model->config.swing_gate == rm->config.swing_gate);
+      CHECK(back->recogniser_model->swing_floor == rm->swing_floor);
     }
     const Performer perf = demo_performer();
     auto run = [&](const PuppetModel& m) {

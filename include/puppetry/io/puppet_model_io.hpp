@@ -26,7 +26,7 @@
 
 namespace puppetry {
 
-inline constexpr std::uint32_t kPuppetModelVersion = 6;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost; 4: limb_cost; 5: step_quantile, step_floor, contrast_thresholds; 6: travel_sd_floor
+inline constexpr std::uint32_t kPuppetModelVersion = 7;  // 2: RecogniserConfig field by field (hypotheses), Zv; 3: mc_skip_cost; 4: limb_cost; 5: step_quantile, step_floor, contrast_thresholds; 6: travel_sd_floor; 7: swing_fraction, swing_min_median, swing_gate, swing_floor
 
 namespace model_io {
 
@@ -153,6 +153,7 @@ void describe(A& a, RecogniserConfig& c) {
   describe(a, c.mc_skip_cost), describe(a, c.limb_cost), describe(a, c.step_quantile);
   describe(a, c.contrast_thresholds), describe(a, c.contrast_miss), describe(a, c.contrast_low), describe(a, c.contrast_high);
   describe(a, c.travel_sd_floor);
+  describe(a, c.swing_fraction), describe(a, c.swing_min_median), describe(a, c.swing_gate);
 }
 template <class A>
 void describe(A& a, RecogniserModel& m) {
@@ -165,6 +166,7 @@ void describe(A& a, RecogniserModel& m) {
   describe(a, m.part_features), describe(a, m.part_space), describe(a, m.Zp);
   describe(a, m.part_perm), describe(a, m.part_begin);
   describe(a, m.step_floor);
+  describe(a, m.swing_floor);
 }
 template <class A>
 void describe(A& a, PuppetModel& m) {
