@@ -31,7 +31,7 @@ const char* kUsage =
     "  --on S                 hysteresis: seconds out of threshold before the performer drives a part [0.3]\n"
     "  --window-ms MS --k N --mc-skip-cost X --dm-parts N --pca N --balance B   recogniser levers\n"
     "  --limb-cost            the hypothesis vote's explanation cost over the limbs in a shared unit (RecogniserConfig::limb_cost)\n"
-    "  --step-quantile Q      step evidence: a motion cannot explain legs that step less than its windows' Q quantile (RecogniserConfig::step_quantile) [0]\n"
+    "  --step-quantile Q      step evidence: a motion cannot explain legs that step less than its windows' Q quantile (RecogniserConfig::step_quantile; 0 = off) [0.35]\n"
     "  --root-weight W --vspeed-weight W --speed-weight W      feature block weights\n"
     "  --part-subwindows N --part-pool N --part-percentile Q   the part rule (RecogniserConfig)\n"
     "  --travel-weight W      root travel block weight [32: performer_recogniser_config()]; 0 = off (RecogniserConfig{})\n"

@@ -59,7 +59,7 @@ const char* kUsage =
     "              the standing pose onto the database's idle pose\n"
     "  --teach CLASS  record a teach take instead of playing: --teach-seconds S (default 4) of the source from\n"
     "              --teach-from T seconds (default 0) written as a recording to --out FILE\n"
-    "  --step-quantile Q  default mode: RecogniserConfig::step_quantile (step evidence, docs/performer-space.md) [0]\n"
+    "  --step-quantile Q  default mode: RecogniserConfig::step_quantile (step evidence, docs/performer-space.md; 0 = off) [0.35]\n"
     "  --swing-fraction F  default mode: RecogniserConfig::swing_fraction (arm swing, docs/recognition.md)\n"
     "  --out       output folder (default: build/puppet): timeline.json, character.bvh (.glb, .vrma), index.html, summary.json\n";
 

@@ -275,13 +275,15 @@ TEST_CASE("Kinect: leave-one-subject-out targets (jogging, walks, standing, arm 
 
 // Issue 12, RecogniserConfig::limb_cost (opt-in): the explanation cost over the limbs in a unit
 // shared by the motions. Two folds (s01, s04) of the leave-one-subject-out above, standing arm
-// waves after 1.2 s -> legs idle, filtered: measured 31.4 % by default, 54.3 % with limb_cost
+// waves after 1.2 s -> legs idle, filtered: measured 31.4 % without it, 54.3 % with limb_cost (both without the step evidence;
+// with the step evidence, the default since 2026-12-18 #5: 84.1 % without limb_cost, 88.9 % with it)
 // (2026-12-18; all 7 folds 44.7 -> 60.1 %, docs/performer-space.md). Target >= 90 %: not reached.
 TEST_CASE("Kinect: limb_cost keeps the legs of standing wavers idle more often (two folds)", "[performer][data]") {
   PUPPETRY_REQUIRE_KINECT_AND_CMU();
   performer::KinectEvalOptions opt;
   opt.progress = false;
   opt.only_subjects = {"s01", "s04"};
+  opt.config.step_quantile = 0.0;  // limb_cost's own effect, measured without the step evidence (the default since #5)
   const auto [db, set] = puppetry_test::load_kinect_eval_data(opt.config);
   const auto base = performer::evaluate_kinect(db, set, opt);
   opt.config.limb_cost = true;

@@ -96,7 +96,7 @@ TEST_CASE("step evidence: Recogniser::push allocates nothing and the stillest mo
 }
 
 // Two folds (s01, s04) of the Kinect leave-one-subject-out evaluation, filtered, measured
-// 2026-12-18 (#4): standing arm waves after 1.2 s -> legs idle 31.4 % by default, 84.1 % with
+// 2026-12-18 (#4): standing arm waves after 1.2 s -> legs idle 31.4 % without the rule, 84.1 % with
 // step_quantile 0.35 and clip floors; waves 86.7 -> 90.9 %, jogging 96.9 % both, walks 86.5 %
 // both, standing idle 85.3 -> 85.5 %. #5: walk_forward's and run_forward's floors from the
 // MIMICRY examples (performer_step_floors, 0.8 x their median: run_forward's; walk_forward's examples
@@ -108,6 +108,7 @@ TEST_CASE("Kinect: step evidence keeps the legs of standing wavers idle (two fol
   performer::KinectEvalOptions opt;
   opt.progress = false;
   opt.only_subjects = {"s01", "s04"};
+  opt.config.step_quantile = 0.0;  // the rule off (the default is 0.35)
   const auto [db, set] = puppetry_test::load_kinect_eval_data(opt.config);
   const auto base = performer::evaluate_kinect(db, set, opt);
   opt.config.step_quantile = 0.35;

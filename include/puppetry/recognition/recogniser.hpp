@@ -133,9 +133,10 @@ struct RecogniserConfig {
   /// (docs/performer-space.md; 0.35, 0.8 and the gate chosen on those evaluations): Kinect LOSO
   /// with examples, standing waves -> legs idle 44.7 -> 91.0 %, waves 79.7 -> 81.3 %, jogging,
   /// walks, standing unchanged; demo agreement 87.8 -> 88.0 % / 86.8 -> 87.8 % (shipped / CMU
-  /// database). Not the default: the demo's walk-and-wave row 95.7 -> 93.3 % (shipped), its lag
-  /// 0.40 -> 0.43 s, --tracker-space standing idle 88.5 -> 88.0 %.
-  double step_quantile = 0.0;
+  /// database). The default since 2026-12-18 #5 (0 switches it off); its costs: the demo's
+  /// walk-and-wave row with exactly the right arm 95.7 -> 93.3 % (shipped database), its median
+  /// lag 0.40 -> 0.43 s, --tracker-space standing idle 88.5 -> 88.0 %.
+  double step_quantile = 0.35;
   /// HC thresholds set against spliced parts (issue 12, opt-in, off by default): per motion and
   /// part, the calibration windows (the `percentile` quantile's samples) are also scored with that
   /// part's features taken from two windows of another motion family (the name before '_': idle,
