@@ -2,6 +2,7 @@
 // motion that hands an arm to the performer must be confirmed by the legs' steps. The statistic
 // on synthetic legs, the runtime without allocation, and two Kinect folds of the
 // leave-one-subject-out evaluation (skipped without the data).
+#include <algorithm>
 #include <alloc_hook.hpp>  // the one counting allocator of this executable (tests/support)
 
 #include <adapters/performer/kinect_eval.hpp>
@@ -133,7 +134,10 @@ std::vector<puppetry::TrackerFrame> step_ev_noisy_legs(bool anti, double amp, do
   unsigned s = seed;
   const auto u = [&s]() { s = s * 1664525u + 1013904223u; return (s >> 8) * (1.0 / 16777216.0) - 0.5; };
   for (auto& f : out)
-    for (int j = 0; j < puppetry::kTrackerJointCount; ++j) f.position[j] += 2.0 * noise * Eigen::Vector3d(u(), u(), u());
+    for (int j = 0; j < puppetry::kTrackerJointCount; ++j) {
+      const double x = u(), y = u(), z = u();  // in this order: a function's arguments are evaluated in an unspecified order (GCC and clang differ)
+      f.position[j] += 2.0 * noise * Eigen::Vector3d(x, y, z);
+    }
   return out;
 }
 }  // namespace
@@ -164,19 +168,29 @@ TEST_CASE("step floors from performer examples pass an on-the-spot walk that the
   RecogniserModel model = train_recogniser(db, train, cfg);
   REQUIRE(model.step_floor.size() == 2);
   const double clip_floor = model.step_floor[1];
-  // a new on-the-spot walk and a new stand (other seeds), one window each
+  // new on-the-spot walks and new stands (other seeds), one window each: at 0.8 x the examples'
+  // median a few genuine windows may fall under the floor, most must pass
   const int W = FeatureWindow::frames_for(cfg.window_ms, 30.0);
-  const auto walk = step_ev_noisy_legs(true, 0.03, 0.004, 99u, W);
-  const auto stand = step_ev_noisy_legs(false, 0.0, 0.004, 98u, W);
   auto at = [](const std::vector<TrackerFrame>& v) { return [&v](int i) -> const TrackerFrame& { return v[static_cast<std::size_t>(i)]; }; };
-  const double s_walk = step_speed(at(walk), W, 30.0), s_stand = step_speed(at(stand), W, 30.0);
-  INFO("clip floor " << clip_floor << ", on-the-spot walk " << s_walk << ", stand " << s_stand);
-  CHECK(clip_floor > s_walk);  // full strides: the clip floor rejects the on-the-spot walk
+  std::vector<double> s_walk, s_stand;
+  for (unsigned seed = 0; seed < 9; ++seed) {
+    const auto walk = step_ev_noisy_legs(true, 0.03, 0.004, 99u + seed, W);
+    const auto stand = step_ev_noisy_legs(false, 0.0, 0.004, 199u + seed, W);
+    s_walk.push_back(step_speed(at(walk), W, 30.0));
+    s_stand.push_back(step_speed(at(stand), W, 30.0));
+  }
+  const auto count_over = [](const std::vector<double>& v, double floor) {
+    return static_cast<int>(std::count_if(v.begin(), v.end(), [floor](double x) { return x >= floor; }));
+  };
+  INFO("clip floor " << clip_floor << ", on-the-spot walks over it " << count_over(s_walk, clip_floor) << " of 9");
+  CHECK(count_over(s_walk, clip_floor) == 0);  // full strides: the clip floor rejects every on-the-spot walk
   CHECK(performer_step_floors(model, db, example) == 2);
-  INFO("example floor " << model.step_floor[1]);
-  CHECK(model.step_floor[0] == 0.0);         // idle: the stillest motion with examples
-  CHECK(model.step_floor[1] < s_walk);       // the examples' floor passes it
-  CHECK(model.step_floor[1] > s_stand);      // and still rejects a standing performer's jitter
+  const double example_floor = model.step_floor[1];
+  INFO("example floor " << example_floor << ": walks over it " << count_over(s_walk, example_floor) << " of 9, stands "
+                        << count_over(s_stand, example_floor));
+  CHECK(model.step_floor[0] == 0.0);                     // idle: the stillest motion with examples
+  CHECK(count_over(s_walk, example_floor) >= 6);         // the examples' floor passes most of them
+  CHECK(count_over(s_stand, example_floor) == 0);        // and rejects every standing performer's jitter
   // no example of a motion: its clip floor stays
   std::vector<std::uint8_t> none(db.clips.size(), 0);
   RecogniserModel clip_only = train_recogniser(db, train, cfg);
