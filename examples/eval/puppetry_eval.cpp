@@ -52,6 +52,7 @@ const char* kUsage =
     "    --whole-window-parts: the first release's rule (1, 0, 0.90), as on the performer path\n"
     "  --stream             stream every clip through Recogniser::push + IntentionFilter (subject held out)\n"
     "  --no-filter          with --stream: IntentionFilter off\n"
+    "  --no-one-shot-mc     with --stream: a one-shot keeps the held performer parts (IntentionFilterOptions::one_shot_mc off)\n"
     "  --hybrid N           hybrid-window experiment: N windows per body part with that part replaced\n"
     "  --quiet              no progress on stderr\n";
 
@@ -190,7 +191,7 @@ int main(int argc, char** argv) {
     std::string svg, labels_path, search = "", features = "heading", mode = "default";
     std::vector<double> sweep;
     int hybrid = 0;
-    bool stream = false, filter_on = true;
+    bool stream = false, filter_on = true, one_shot_mc = true;
     for (int a = 1; a < argc; ++a) {
       const std::string o = argv[a];
       auto val = [&]() -> std::string {
@@ -265,6 +266,7 @@ int main(int argc, char** argv) {
         else usage_error("--calibrate: subject, clip or window");
       } else if (o == "--stream") stream = true;
       else if (o == "--no-filter") filter_on = false;
+      else if (o == "--no-one-shot-mc") one_shot_mc = false;
       else if (o == "--hybrid") hybrid = parse_int(o, val());
       else if (o == "--quiet") opt.progress = false;
       else if (o == "--help" || o == "-h") { std::printf("%s", kUsage); return 0; }
@@ -350,6 +352,7 @@ int main(int argc, char** argv) {
     if (stream) {
       IntentionFilterOptions fo;
       fo.enabled = filter_on;
+      fo.one_shot_mc = one_shot_mc;
       const auto st = eval::evaluate_stream(data, opt.config, fo);
       const double n = st.windows ? double(st.windows) : 1.0;
       if (json) {
