@@ -1,4 +1,5 @@
 // HeadingFeatures (the default feature set) and MotionDatabase labelling: synthetic checks.
+#include <synthetic_frames.hpp>
 #include <catch2/catch.hpp>
 
 #include <puppetry/recognition/heading_features.hpp>
@@ -16,10 +17,7 @@ namespace {
 
 TrackerFrame walker(int k, double rate = 30.0, double yaw = 0.0, Eigen::Vector3d offset = Eigen::Vector3d::Zero(),
                     double yaw_rate = 0.0, double swing = 0.1) {
-  static const double rest[kTrackerJointCount][3] = {
-      {0, 1.65, 0},     {0, 1.45, 0},     {0.18, 1.42, 0},  {-0.18, 1.42, 0}, {0.22, 1.15, 0},
-      {-0.22, 1.15, 0}, {0.24, 0.88, 0},  {-0.24, 0.88, 0}, {0, 1.15, 0},     {0.1, 0.95, 0},
-      {-0.1, 0.95, 0},  {0.1, 0.5, 0.02}, {-0.1, 0.5, 0.02}, {0.1, 0.08, 0},  {-0.1, 0.08, 0}};
+  const auto& rest = puppetry_support::kStandingRest15;
   TrackerFrame f;
   f.time = k / rate;
   const double psi = yaw + yaw_rate * f.time;

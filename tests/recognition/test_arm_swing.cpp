@@ -9,6 +9,7 @@
 #include <puppetry/recognition/arm_swing.hpp>
 #include <puppetry/recognition/recogniser.hpp>
 
+#include <synthetic_frames.hpp>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -24,10 +25,7 @@ enum class ArmSwingMode { swing, hang, wave, antiphase };
 puppetry::TrackerFrame arm_swing_walker(int k, double rate, double phase, ArmSwingMode right, double arm_amp = 0.15,
                                         double hz = 0.9, bool legs_step = true) {
   using namespace puppetry;
-  static const double rest[kTrackerJointCount][3] = {
-      {0, 1.65, 0},     {0, 1.45, 0},     {0.18, 1.42, 0},  {-0.18, 1.42, 0}, {0.22, 1.15, 0},
-      {-0.22, 1.15, 0}, {0.24, 0.88, 0},  {-0.24, 0.88, 0}, {0, 1.15, 0},     {0.1, 0.95, 0},
-      {-0.1, 0.95, 0},  {0.1, 0.5, 0.02}, {-0.1, 0.5, 0.02}, {0.1, 0.08, 0},  {-0.1, 0.08, 0}};
+  const auto& rest = puppetry_support::kStandingRest15;
   TrackerFrame f;
   f.time = k / rate;
   f.joint_count = kTrackerJointCount;

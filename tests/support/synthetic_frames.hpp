@@ -9,16 +9,20 @@
 
 namespace puppetry_support {
 
+/// A standing performer's 15 TrackerJoints (metres, y up): the rest pose of the
+/// synthetic performers of the tests and benchmarks.
+inline constexpr double kStandingRest15[puppetry::kTrackerJointCount][3] = {
+    {0, 1.65, 0},     {0, 1.45, 0},     {0.18, 1.42, 0},  {-0.18, 1.42, 0}, {0.22, 1.15, 0},
+    {-0.22, 1.15, 0}, {0.24, 0.88, 0},  {-0.24, 0.88, 0}, {0, 1.15, 0},     {0.1, 0.95, 0},
+    {-0.1, 0.95, 0},  {0.1, 0.5, 0.02}, {-0.1, 0.5, 0.02}, {0.1, 0.08, 0},  {-0.1, 0.08, 0}};
+
 /// Frame k at `rate_hz` with `joints` joints (<= TrackerFrame::kMaxJoints): joint j on a small
 /// circle around a rest point, all tracked. For 15 joints the rest points are a standing
 /// TrackerJoint skeleton (so heading features see sensible hip and shoulder lines); joints beyond
 /// 15 reuse those rest points, shifted by 1 cm per round.
 inline puppetry::TrackerFrame synthetic_frame(int k, int joints = puppetry::kTrackerJointCount, double rate_hz = 30.0) {
   using namespace puppetry;
-  static const double rest15[kTrackerJointCount][3] = {
-      {0, 1.65, 0},     {0, 1.45, 0},     {0.18, 1.42, 0},  {-0.18, 1.42, 0}, {0.22, 1.15, 0},
-      {-0.22, 1.15, 0}, {0.24, 0.88, 0},  {-0.24, 0.88, 0}, {0, 1.15, 0},     {0.1, 0.95, 0},
-      {-0.1, 0.95, 0},  {0.1, 0.5, 0.02}, {-0.1, 0.5, 0.02}, {0.1, 0.08, 0},  {-0.1, 0.08, 0}};
+  const auto& rest15 = kStandingRest15;
   TrackerFrame f;
   f.time = k / rate_hz;
   f.joint_count = joints;

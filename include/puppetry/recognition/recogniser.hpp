@@ -1247,18 +1247,20 @@ class Recogniser {
       }
       double cost;
       BodyPartMask parts;
+      // the explanation just computed (explain()'s outputs) becomes the best one
+      const auto take = [&](int m) {
+        const int pc = M.pool_size();
+        best = m;
+        best_cost = cost;
+        best_parts = parts;
+        best_nearest = expl_i_[static_cast<std::size_t>(pc)];
+        best_d = expl_d_[static_cast<std::size_t>(pc)];
+        std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
+      };
       if (other >= 0 && pool_n_[static_cast<std::size_t>(other)] > 0 && explain(other, 1, cost, parts) &&
           (!hands_an_arm(parts) || steps_enough(other))) {
         if (best >= 0) cost += M.config.switch_margin;  // the whole-body vote's motion is the prior
-        if (cost < best_cost) {
-          const int pc = M.pool_size();
-          best = other;
-          best_cost = cost;
-          best_parts = parts;
-          best_nearest = expl_i_[static_cast<std::size_t>(pc)];
-          best_d = expl_d_[static_cast<std::size_t>(pc)];
-          std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
-        }
+        if (cost < best_cost) take(other);
       }
       // step evidence: the whole-body motion ruled out, every other motion a hypothesis proposes
       // is explained too (no prior: the cheapest explanation decides)
@@ -1269,13 +1271,7 @@ class Recogniser {
         if (seen || m < 0 || pool_n_[static_cast<std::size_t>(m)] <= 0 || !explain(m, 1, cost, parts) ||
             (hands_an_arm(parts) && !steps_enough(m)) || !(cost < best_cost))
           continue;
-        const int pc = M.pool_size();
-        best = m;
-        best_cost = cost;
-        best_parts = parts;
-        best_nearest = expl_i_[static_cast<std::size_t>(pc)];
-        best_d = expl_d_[static_cast<std::size_t>(pc)];
-        std::copy(part_distance_, part_distance_ + kBodyPartCount, best_distance_);
+        take(m);
       }
     }
     if (best < 0) {
